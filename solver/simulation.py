@@ -207,15 +207,19 @@ class Simulation:
         self.n = self._sort_block(self.nbound, self.n, self.fcs, bound=False)
 
     # ------------------------------------------------------------------ motion
-    def set_motion(self, motion):
-        """Install ``motion(t) -> (displacement (nobj,3), velocity (nobj,3))`` for the moving objects."""
+    def set_motion(self, motion, between_steps=None):
+        """Install ``motion(t) -> (displacement (nobj,3), velocity (nobj,3))`` for the moving objects, called at
+        each step's start (and midpoint). ``between_steps(t)``, same signature, gives the positions for a part
+        file or restart written at the current time without side effects (a feedback motion such as AWAS
+        measures and updates only at a step's start); default: ``motion``."""
         if self.bound_obj is None:
             raise ValueError("this scene has no moving boundary particles")
         self.motion = motion
+        self.motion_between_steps = between_steps or motion
 
-    def _move_boundaries(self, t: float):
+    def _move_boundaries(self, t: float, motion=None):
         """Put the moving particles where the motion says they are at time t, then re-sort the boundary block."""
-        disp, vel = self.motion(t)
+        disp, vel = (motion or self.motion)(t)
         disp = np.asarray(disp, dtype=np.float64).reshape(self.nmoving_obj, 3)
         vel = np.asarray(vel, dtype=np.float64).reshape(self.nmoving_obj, 3)
         apply_rigid_translation(self.pos, self.vel, self.bound_pos0, self.bound_obj, disp, vel, self.nbound)
@@ -367,9 +371,18 @@ class Simulation:
         return dt
 
     # ------------------------------------------------------------------ state access
+    def sync_motion(self):
+        """Put moving boundaries where the motion has them at ``self.time``. A step moves them at its start (and,
+        symplectic, at its midpoint), so between steps they sit at the last step's start or midpoint; part files
+        and restarts call this so that positions match their time stamp. Idempotent: the next step moves them to
+        the same place."""
+        if self.motion is not None:
+            self._move_boundaries(self.time, self.motion_between_steps)
+
     def snapshot(self, copy: bool = True):
-        """The particles still in the run: (idp, pos, vel, rho); ``copy=False`` gives views (for an immediate
-        write: no extra memory per particle)."""
+        """The particles still in the run: (idp, pos, vel, rho), moving boundaries at ``self.time``;
+        ``copy=False`` gives views (for an immediate write: no extra memory per particle)."""
+        self.sync_motion()
         n = self.n
         out = self.idp[:n], self.pos[:n], self.vel[:n], self.rho[:n]
         return tuple(a.copy() for a in out) if copy else out
@@ -382,6 +395,7 @@ class Simulation:
     def restart_state(self, copy: bool = True) -> dict:
         """Everything needed to continue bit-for-bit from here (written next to each part file); ``copy=False``
         gives views of the state arrays, for an immediate write."""
+        self.sync_motion()
         n = self.n
         take = (lambda a: a[:n].copy()) if copy else (lambda a: a[:n])
         st = {"time": self.time, "nstep": self.nstep, "verlet_counter": self.verlet_counter,

@@ -17,7 +17,11 @@ AWAS (``<awas_zsurf>``): at the start of each step (t = sim.time) the free surfa
 x = face + gauge_offset (the paddle's rest face plus the controller's current displacement plus gaugex), y = gaugey,
 from gaugezmin to gaugezmax every gaugedp*dp, by the mass-threshold rule of ``sph gauge``
 (:func:`sphcli.measure.core.surface_from_mass`, limit coefmasslimit * massfluid / dp^dim), using only the fluid
-particles in a 2h strip around the line. ``eta = z_surface - swl`` goes to :meth:`AWASController.update` with the
+particles in a 2h strip around the line. The gauge is zeroed on the still water at the first step: the
+mass-threshold surface of a flat free surface sits a fraction of dp above the top particle row (0.24 dp, 9.5 mm at
+dp 0.04), and an uncorrected offset is a constant velocity error sqrt(g/h) * offset that walks the paddle back (by
+0.16 m in 20 s in the 4 m validation flume, lowering the water level by 2 cm). ``eta = z_surface - swl - zero``
+goes to :meth:`AWASController.update` with the
 step's dt (the symplectic step's dt is known at its start; Verlet's is not, so the previous dt is used and the
 displacement is corrected to the real elapsed time at the next step). Within the step the paddle moves at the
 returned velocity. The paddle face is the largest x of the paddle's particles within 2 dp of the SWL (all of them
@@ -78,6 +82,7 @@ class _Awas:
     def __init__(self, obj, piston, ctrl, face_x, zs, limit, y, swl, mk):
         self.obj, self.piston, self.ctrl = obj, piston, ctrl
         self.face_x, self.zs, self.limit, self.y, self.swl, self.mk = face_x, zs, limit, y, swl, mk
+        self.zero = None        # still-water reading of the gauge minus swl (measured at the first step)
         self.t0 = None          # start time of the current step
         self.x0 = 0.0           # displacement at t0
         self.u = 0.0            # velocity over the current step
@@ -108,7 +113,7 @@ class MotionDriver:
     def attach(self, sim):
         """Install the motion in a :class:`Simulation` built with ``moving_obj=self.moving_obj``."""
         self.sim = sim
-        sim.set_motion(self.motion)
+        sim.set_motion(self.motion, between_steps=lambda t: self.motion(t, measure=False))
 
     def describe(self) -> list[str]:
         out = [f"Moving boundaries: {self.nobj} object(s), mkbound {', '.join(str(m) for m in self.mks)}"]
@@ -128,11 +133,13 @@ class MotionDriver:
         else:
             dt = sim.last_dt if sim.last_dt > 0 else (self._dt_resume or sim.cfg.dtini_value)
         eta = math.nan
-        if t > ctrl.start_awas or ctrl.record:
+        if t > ctrl.start_awas or ctrl.record or a.zero is None:
             nb_, n = sim.nbound, sim.n
             z = surface_elevation(sim.pos[nb_:n], sim.rho[nb_:n], a.gauge_x(), a.y, a.zs, sim.cfg.h,
                                   sim.cfg.massfluid, a.limit, sim.ch.dim == 2)
-            eta = z - a.swl
+            if a.zero is None:
+                a.zero = z - a.swl if math.isfinite(z) else 0.0
+            eta = z - a.swl - a.zero
             if not math.isfinite(eta) and t > ctrl.start_awas:
                 eta = (a.zs[0] - a.swl)   # the gauge line went dry: the surface is at (or below) its bottom
         a.x0 = ctrl.displacement
@@ -143,7 +150,10 @@ class MotionDriver:
             a.rows.append(ctrl.history[-1] + (a.gauge_x(),))
             ctrl.history.clear()
 
-    def motion(self, t: float):
+    def motion(self, t: float, measure: bool = True):
+        """Displacements and velocities of the objects at t. At a step's start (t = sim.time, first call) each
+        AWAS paddle measures the surface and updates its controller, unless ``measure`` is False (positions for a
+        part file: the last step's velocity carried to t)."""
         t = float(t)
         disp, vel = self._disp, self._vel
         disp[:] = 0.0
@@ -158,7 +168,7 @@ class MotionDriver:
             disp[k] += pm.direction * float(pm.displacement(t))
             vel[k] += pm.direction * float(pm.velocity(t))
         for a in self.awas:
-            if self.sim is not None and a.t0 != t and abs(t - self.sim.time) <= 1e-12 * max(1.0, t):
+            if measure and self.sim is not None and a.t0 != t and abs(t - self.sim.time) <= 1e-12 * max(1.0, t):
                 self._awas_step(a, t)
             if a.t0 is None:
                 x, u = 0.0, 0.0
@@ -203,6 +213,7 @@ class MotionDriver:
             st[f"motion_awas{i}_t0"] = math.nan if a.t0 is None else float(a.t0)
             st[f"motion_awas{i}_x0"] = float(a.x0)
             st[f"motion_awas{i}_u"] = float(a.u)
+            st[f"motion_awas{i}_zero"] = math.nan if a.zero is None else float(a.zero)
         return st
 
     def load_restart_state(self, st: dict, time: float):
@@ -223,6 +234,8 @@ class MotionDriver:
             a.t0 = None if math.isnan(t0) else t0
             a.x0 = float(st.get(f"motion_awas{i}_x0", c.displacement))
             a.u = float(st.get(f"motion_awas{i}_u", c.velocity))
+            zero = float(st.get(f"motion_awas{i}_zero", math.nan))
+            a.zero = None if math.isnan(zero) else zero
             a.rows = []
             path = self.awas_path(a)
             if path.exists():

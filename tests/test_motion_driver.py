@@ -162,8 +162,9 @@ def test_motion_file_must_increase(tmp_path):
     assert "\n" not in str(ei.value)
 
 
-def test_run_moves_boundaries(tmp_path):
-    out = make(tmp_path, step=1)
+@pytest.mark.parametrize("step", [1, 2])
+def test_run_moves_boundaries(tmp_path, step):
+    out = make(tmp_path, step=step)
     run = Run(out, progress=False, log=lambda *a: None)
     run.run()
     case = load_resolved_case(out)
@@ -175,9 +176,10 @@ def test_run_moves_boundaries(tmp_path):
         sel = drv.moving_obj == k
         ids = init.idp[sel]
         i = np.searchsorted(last.idp, ids)
-        # the solver places moving particles at the start of each step, so a part file holds them where they were
-        # one step (dt ~ 1e-4 s) before its time: |v| dt < 1e-4 m here
-        np.testing.assert_allclose(last.pos[i], init.pos[sel] + d[k], atol=2e-4)
+        # a part file holds the moving particles where the motion has them at its time stamp (the solver moves
+        # them at each step's start and midpoint; Simulation.sync_motion places them at sim.time before a write).
+        # Without it they lag by one step: |v| dt ~ 1e-5..1e-4 m here, far above this tolerance
+        np.testing.assert_allclose(last.pos[i], init.pos[sel] + d[k], rtol=0, atol=1e-9)
         assert np.ptp(last.pos[i] - init.pos[sel], axis=0).max() < 1e-12      # a rigid translation
     fixed = init.type == 0
     i = np.searchsorted(last.idp, init.idp[fixed])

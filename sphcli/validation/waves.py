@@ -120,15 +120,19 @@ def harmonics(t, eta, omega):
     return c[0], c[1] + 1j * c[2], c[3] + 1j * c[4]
 
 
-def analyse_flume(outdir, H, T, depth=DEPTH, flume=FLUME, ramp=1.0, start=0.0, tend=None) -> dict:
-    """H, L and second-harmonic split from a piston-flume run (see the module docstring)."""
+def analyse_flume(outdir, H, T, depth=DEPTH, flume=FLUME, ramp=1.0, start=0.0, tend=None,
+                  wait_free=False) -> dict:
+    """H, L and second-harmonic split from a piston-flume run (see the module docstring). With ``wait_free`` the
+    window at each gauge opens only once the free second harmonic (group velocity of 2 omega, slower than the
+    primary wave's) has arrived."""
     f = theory.wave_facts(H, T, depth)
     omega = 2 * math.pi / T
     k2 = theory.wave_number(T / 2, depth)
+    c_arrival = min(f.cg, theory.group_velocity(T / 2, depth)) if wait_free else f.cg
     g = read_gauges(outdir)
     xs, A1, A2 = [], [], []
     for x, (t, eta) in g.items():
-        ta = start + ramp * T + x / f.cg + T
+        ta = start + ramp * T + x / c_arrival + T
         tb = (2 * flume - x) / f.cg - 0.25 * T
         if tend is not None:
             tb = min(tb, tend)
@@ -193,15 +197,37 @@ def validate(dps=(0.02, 0.01), workdir="validate_waves", threads=None, H=0.1, T=
     return rows
 
 
-def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=0.1, T=1.5, tmax=9.5, out=print):
+# The second-order check needs a wave whose spurious free second harmonic (first-order generation) stands well
+# above what the SPH model makes by itself (~2 mm at dp 0.02 for the H = 0.1 m, T = 1.5 s template wave, where the
+# spurious wave is only ~0.2 mm). At kh = 0.69 (h 0.5 m, T 2.2 s, H 0.1 m, Ursell 16.4 < 26.3) Madsen's paddle term
+# is 3.7 mm and the free wave it removes ~5.9 mm; the bound (2k) and free (k_2) waves beat over 2 pi/(k_2 - 2k) =
+# 8.3 m, so gauges over x = 1 .. 7 m separate them. The free wave travels at cg(T/2) = 0.98 m/s: it reaches x = 7 m
+# after ramp + 7.2 s, and the end wall of a 17 m flume keeps the primary wave's reflection away until ~15 s there.
+HARMONIC_WAVE = dict(H=0.1, T=2.2, flume=17.0, tmax=16.0, gauges=tuple(np.round(np.arange(1.0, 7.01, 0.25), 3)))
+
+
+def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=None, T=None, flume=None, tmax=None,
+                   gauges=None, out=print):
     """Free second-harmonic amplitude, waveorder 1 vs 2 (pass: order 2 at most half of order 1)."""
+    w = dict(HARMONIC_WAVE)
+    for key, val in (("H", H), ("T", T), ("flume", flume), ("tmax", tmax), ("gauges", gauges)):
+        if val is not None:
+            w[key] = val
+    H, T, flume, tmax = w["H"], w["T"], w["flume"], w["tmax"]
+    f = theory.wave_facts(H, T, DEPTH, order=2)
+    a_free_theory = float(theory.piston_transfer(theory.wave_number(T / 2, DEPTH) * DEPTH)
+                          * theory.madsen_second_order_amplitude(H, f.k, DEPTH))
+    out(f"piston flume h = {DEPTH} m, H = {H} m, T = {T} s, kh = {f.k * DEPTH:.3f}, flume {flume} m, TimeMax {tmax} s;"
+        f" spurious free 2nd harmonic of first-order generation (Madsen 1971) ~ {a_free_theory * 1e3:.2f} mm")
     res = {}
     for order in (1, 2):
-        od, wall, s = run_flume(dp, workdir, H=H, T=T, order=order, tmax=tmax, threads=threads)
-        r = analyse_flume(od, H, T)
-        res[order] = dict(r, wall=wall)
-        out(f"order {order}: H {r['H']:.4f} m, a2 bound {r['a2_bound']:.5f} m (Stokes {r['a2_bound_theory']:.5f}), "
-            f"a2 free {r['a2_free']:.5f} m, wall {wall:.0f} s")
+        od, wall, s = run_flume(dp, workdir, H=H, T=T, order=order, tmax=tmax, flume=flume, gauges=w["gauges"],
+                                threads=threads, tag=f"harmonic_dp{dp:g}_H{H:g}_T{T:g}_L{flume:g}_o{order}_t{tmax:g}")
+        r = analyse_flume(od, H, T, flume=flume, wait_free=True)
+        res[order] = dict(r, wall=wall, np=s["np"])
+        out(f"order {order}: np {s['np']}, H {r['H']:.4f} m, a2 bound {r['a2_bound'] * 1e3:.2f} mm (Stokes "
+            f"{r['a2_bound_theory'] * 1e3:.2f}), a2 free {r['a2_free'] * 1e3:.2f} mm, {r['ngauges']} gauges, "
+            f"wall {wall:.0f} s")
     ratio = res[2]["a2_free"] / max(res[1]["a2_free"], 1e-12)
     out(f"free second harmonic order 2 / order 1 = {ratio:.3f} (pass <= 0.5: {'yes' if ratio <= 0.5 else 'NO'})")
     return res, ratio
@@ -215,40 +241,94 @@ def energy_series(outdir):
     return t[:n], E, g
 
 
-def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, periods=10, tail=4, flume=4.0,
-               out=print):
-    """Standing wave against a wall with / without AWAS; energy left after generation stops.
+def wave_energy(g, ta, tb):
+    """Mean over gauges of the variance of eta over [ta, tb] (m^2): the wave energy per unit area / (rho g),
+    without the mean-level change (a paddle that ends up displaced changes the still-water level)."""
+    vals = []
+    for t, eta in g.values():
+        sel = (t >= ta) & (t <= tb)
+        if sel.sum() > 2:
+            vals.append(float(np.var(eta[sel])))
+    return float(np.mean(vals))
 
-    The generation must last longer than ramp + 3 flume/cg (the wave reflected at the wall, re-reflected at the
-    paddle and back at the wall: 10.1 s for the 4 m flume) for the per-period antinode heights to show whether the
-    pattern stays at ~2H (AWAS) or keeps changing (no AWAS); 10 periods = 15 s by default."""
+
+def standing_pattern(g, T, depth, x_wall, ta, tb):
+    """Fit the first harmonic over [ta, tb] at every gauge by incident + reflected waves a_i e^{-iks} +
+    a_r e^{iks}, s = x - x_wall, with k of linear theory. Returns the antinode nearest the wall (x_wall -
+    arg(a_r/a_i)/(2k)), the first node (a quarter wave length further), the reflection coefficient |a_r/a_i| and
+    the fitted antinode height 2(|a_i| + |a_r|)."""
+    omega = 2 * math.pi / T
+    k = theory.wave_number(T, depth)
+    xs, A1 = [], []
+    for x, (t, eta) in g.items():
+        sel = (t >= ta) & (t <= tb)
+        if sel.sum() > 10:
+            xs.append(x)
+            A1.append(harmonics(t[sel], eta[sel], omega)[1])
+    xs, A1 = np.array(xs), np.array(A1)
+    sv = xs - x_wall
+    M = np.column_stack([np.exp(-1j * k * sv), np.exp(1j * k * sv)])
+    (ai, ar), *_ = np.linalg.lstsq(M, A1, rcond=None)
+    phi = float(np.angle(ar / ai))
+    x_anti = x_wall - phi / (2 * k)
+    return {"x_antinode": x_anti, "x_node": x_anti - math.pi / (2 * k), "reflection": float(abs(ar / ai)),
+            "antinode_fit": float(2 * (abs(ai) + abs(ar))), "L": 2 * math.pi / k,
+            "H_amp": 2 * np.abs(A1), "x": xs}
+
+
+def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, periods=14, tail=None, flume=4.0,
+               out=print):
+    """A flume closed by a vertical wall, with and without AWAS.
+
+    * Standing pattern during generation, over the last 4 generated periods: antinode and node positions from the
+      first-harmonic fit (:func:`standing_pattern`) against linear theory (antinode at the wall, node L/4 in front),
+      and the antinode height at the wall gauge (~2H).
+    * Steadiness: the antinode height at the wall per period, from the time AWAS starts plus one round trip of
+      the wave (paddle -> wall -> paddle, 2 flume / cg) to the end of generation; spread (max - min) / mean.
+      Generation lasts ``periods`` (default 14 = 21 s: 8 periods in the steady window).
+    * Energy: after the paddle stops (``duration``), wave energy (:func:`wave_energy`) over the last 2 periods of a
+      tail long enough for the last generated waves to reach the wall and come back to the paddle
+      (default: ceil(2 flume / cg / T) + 3 periods), AWAS / no AWAS."""
+    f = theory.wave_facts(H, T, DEPTH)
+    round_trip = 2 * flume / f.cg
+    if tail is None:
+        tail = math.ceil(round_trip / T) + 3
     gen = periods * T
     tmax = gen + tail * T
     xs = list(np.round(np.arange(0.5, flume - 0.099, 0.25), 3)) + [round(flume - 2 * dp, 4)]
+    out(f"AWAS check: h = {DEPTH} m, H = {H} m, T = {T} s, L = {f.L:.4f} m, flume {flume} m closed by a wall, dp "
+        f"{dp:g}; generation {gen:g} s, then {tail} periods with the paddle stopped (AWAS on or off); round trip "
+        f"2 flume/cg = {round_trip:.2f} s")
     res = {}
     for awas in (False, True):
         od, wall, s = run_flume(dp, workdir, H=H, T=T, tmax=tmax, flume=flume, gauges=xs, awas=awas,
-                                duration=gen, tag=f"awas_dp{dp:g}_{'on' if awas else 'off'}")
-        t, E, g = energy_series(od)
+                                duration=gen, threads=threads,
+                                tag=f"awas_dp{dp:g}_T{T:g}_p{periods}_t{tail}_{'on' if awas else 'off'}")
+        g = read_gauges(od)
         xw = max(g)
         tw, ew = g[xw]
-        # antinode height at the wall: crest-to-trough over the last generated period before the stop
-        sel = (tw >= gen - T) & (tw <= gen)
-        anti = float(ew[sel].max() - ew[sel].min())
-        # stability: antinode height per period during generation after the reflection came back
-        tref = T + T + xw / theory.wave_facts(H, T, DEPTH).cg      # ramp, arrival at the wall, one period
+        x_wall = flume                                   # the wall's face (fluid box ends at the flume length)
+        pat = standing_pattern(g, T, DEPTH, x_wall, gen - 4 * T, gen)
+        # antinode height at the wall: crest-to-trough per period
+        t_steady = T + T + round_trip                     # ramp + AWAS start (after the ramp) + a round trip
         per = []
-        tt = tref
+        tt = t_steady
         while tt + T <= gen + 1e-9:
             s2 = (tw >= tt) & (tw < tt + T)
             per.append(float(ew[s2].max() - ew[s2].min()))
             tt += T
-        late = t >= tmax - 2 * T
-        res[awas] = {"antinode": anti, "per_period": per, "E_tail": float(E[late].mean()),
-                     "E_gen": float(E[(t >= gen - 2 * T) & (t <= gen)].mean()), "wall": wall}
-        out(f"AWAS {'on ' if awas else 'off'}: antinode height at the wall {anti:.4f} m ({anti / H:.2f} H), per "
-            f"period {', '.join(f'{p / H:.2f}' for p in per)} H; mean eta^2 last 2 periods of generation "
-            f"{res[awas]['E_gen']:.3e}, last 2 periods after the stop {res[awas]['E_tail']:.3e} m^2; wall {wall:.0f} s")
+        per = np.array(per)
+        spread = float((per.max() - per.min()) / per.mean()) if len(per) else math.nan
+        E_tail = wave_energy(g, tmax - 2 * T, tmax)
+        E_gen = wave_energy(g, gen - 2 * T, gen)
+        res[awas] = dict(pat, antinode_wall=float(per[-4:].mean()) if len(per) else math.nan,
+                         per_period=per.tolist(), spread=spread, E_tail=E_tail, E_gen=E_gen, wall=wall, np=s["np"])
+        r = res[awas]
+        out(f"AWAS {'on ' if awas else 'off'}: antinode at x = {r['x_antinode']:.3f} m (wall {x_wall:g}), node at "
+            f"{r['x_node']:.3f} m (theory {x_wall - f.L / 4:.3f}), reflection {r['reflection']:.2f}; antinode "
+            f"height at the wall {r['antinode_wall'] / H:.2f} H; per period ({len(per)} periods) "
+            f"{', '.join(f'{p / H:.2f}' for p in per)} H, spread {100 * spread:.0f} %; wave energy (var eta) last 2 "
+            f"periods of generation {E_gen:.3e}, last 2 periods after the stop {E_tail:.3e} m^2; wall {wall:.0f} s")
     ratio = res[True]["E_tail"] / max(res[False]["E_tail"], 1e-30)
     out(f"energy left after generation stops, AWAS / no AWAS = {ratio:.3f} (pass < 0.10: "
         f"{'yes' if ratio < 0.1 else 'NO'})")
