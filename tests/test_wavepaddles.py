@@ -214,3 +214,18 @@ def test_mvfile(tmp_path):
     assert "increase" in ei.value.message and ei.value.line == 4 and ei.value.file.endswith("bad.csv")
     with pytest.raises(CaseError, match="not found"):
         parse_motion(xml(text.replace("mov.csv", "none.csv")), file=str(tmp_path / "case.xml"))
+
+
+def test_gencase_prints_the_wave_facts(tmp_path):
+    # the issue asks for the wave theory facts at gencase and at run start: k, L, celerity, stroke, Ursell
+    from pathlib import Path
+
+    from click.testing import CliRunner
+
+    from sphcli.cli import cli
+    case = Path(__file__).resolve().parents[1] / "cases" / "piston_flume" / "CasePistonFlume_Def.xml"
+    r = CliRunner().invoke(cli, ["gencase", str(case), str(tmp_path / "out")])
+    assert r.exit_code == 0, r.output
+    # h 0.5 m, T 1.5 s: linear dispersion gives L = 2.8265 m (checked against the dispersion relation elsewhere)
+    for text in ("L = 2.8264", "c = 1.884", "stroke S = 0.0924", "Ursell H L^2/h^3 = 6.39"):
+        assert text in r.output

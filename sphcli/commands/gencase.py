@@ -48,9 +48,25 @@ def gencase_cmd(case_xml: str, outdir: str):
              ", ".join(f"{k} {v}" for k, v in res.normals.items()))
     echo(f"Particle extent: {_xyz(res.particle_min)} - {_xyz(res.particle_max)}")
     echo(f"Simulation domain: {_xyz(res.domain[0])} - {_xyz(res.domain[1])}")
+    _echo_wave_facts(outdir, echo)
     echo("Files written:")
     for p in res.files:
         echo(f"  {p}")
+
+
+def _echo_wave_facts(outdir, echo):
+    """Wave paddles: the theory facts (k, L, celerity, stroke, Ursell, Miche/Madsen warnings), as ``sph run``
+    prints them, so a wave the paddle cannot make shows before the run."""
+    from ..casedef import load_resolved_case
+    from ..casedef.xmlutil import Ctx
+    from ..wavepaddles import describe, parse_wavepaddles
+    case = load_resolved_case(outdir)
+    gabs = float(sum(v * v for v in case.constants["gravity"]) ** 0.5) or 9.81
+    paddles = parse_wavepaddles(case.root.find("execution"), file=str(case.xml_path),
+                                number=Ctx(case.xml_path).number, gravity=gabs)
+    for p in paddles.pistons:
+        for line in describe(p).splitlines():
+            echo(line)
 
 
 COMMANDS = [gencase_cmd]
