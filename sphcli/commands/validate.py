@@ -116,13 +116,29 @@ def stiff_cmd(dp, outdir, threads):
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from ..validation import waves
-    work = Path(outdir) / "runs"
+    out = Path(outdir)
+    work = out / "runs"
     if check in ("hl", "all"):
-        waves.validate(dps=dps or (0.02, 0.01), workdir=work, threads=threads, out=click.echo)
+        rows = waves.validate(dps=dps or (0.02, 0.01), workdir=work, threads=threads, out=click.echo)
+        _write_csv(rows, out / "waves_hl.csv", ["dp", "H_over_dp", "np", "wall", "H", "H_err", "L", "L_theory",
+                                               "L_err", "reflection", "ngauges", "ok"])
+        waves.plot_hl(rows, out / "waves_hl.png")
+        click.echo(f"wrote {out / 'waves_hl.csv'} and {out / 'waves_hl.png'}")
     if check in ("harmonic", "all"):
-        waves.harmonic_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
+        res, ratio = waves.harmonic_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
+        rows = [dict(r, ratio=ratio) for _, r in sorted(res.items())]
+        _write_csv(rows, out / "waves_harmonic.csv", ["order", "dp", "np", "wall", "H", "a2_bound",
+                                                     "a2_bound_theory", "a2_free", "a2_free_theory", "ratio"])
+        waves.plot_harmonic(res, out / "waves_harmonic.png")
+        click.echo(f"wrote {out / 'waves_harmonic.csv'} and {out / 'waves_harmonic.png'}")
     if check in ("awas", "all"):
-        waves.awas_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
+        res, ratio = waves.awas_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
+        rows = [dict(r, ratio=ratio) for _, r in sorted(res.items())]
+        _write_csv(rows, out / "waves_awas.csv", ["awas", "dp", "np", "wall", "x_antinode", "x_node",
+                                                 "x_node_theory", "reflection", "antinode_wall", "spread",
+                                                 "E_gen", "E_tail", "ratio"])
+        waves.plot_awas(res, out / "waves_awas.png")
+        click.echo(f"wrote {out / 'waves_awas.csv'} and {out / 'waves_awas.png'}")
 
 
 COMMANDS = [validate_cmd]

@@ -173,7 +173,7 @@ def analyse_flume(outdir, H, T, depth=DEPTH, flume=FLUME, ramp=1.0, start=0.0, t
     Mb = np.column_stack([np.exp(-2j * k * xs), np.exp(-1j * k2 * xs), np.exp(2j * k * xs), np.exp(1j * k2 * xs)])
     (ab, af, abr, afr), *_ = np.linalg.lstsq(Mb, A2, rcond=None)
     Hi = 2 * abs(ai)
-    return {"x": xs, "H_gauges": Hs, "H": Hi, "H_err": Hi / H - 1, "H_mean_gauges": float(Hs.mean()),
+    return {"x": xs, "H_gauges": Hs, "A2_gauges": np.abs(A2), "H": Hi, "H_err": Hi / H - 1, "H_mean_gauges": float(Hs.mean()),
             "reflection": float(abs(ar) / abs(ai)), "k": k, "k_slope": k_slope, "L": L,
             "L_theory": f.L, "L_err": float(L / f.L - 1), "a2_bound": float(abs(ab)), "a2_free": float(abs(af)),
             "a2_free_reflected": float(abs(afr)),
@@ -190,7 +190,7 @@ def validate(dps=(0.02, 0.01), workdir="validate_waves", threads=None, H=0.1, T=
         od, wall, s = run_flume(dp, workdir, H=H, T=T, tmax=tmax, threads=threads)
         r = analyse_flume(od, H, T)
         ok = abs(r["H_err"]) <= 0.05 and abs(r["L_err"]) <= 0.03
-        rows.append(dict(r, dp=dp, wall=wall, np=s["np"], ok=ok))
+        rows.append(dict(r, dp=dp, wall=wall, np=s["np"], ok=ok, H_over_dp=H / dp))
         out(f"{dp:7.4g} {H / dp:5.1f} {s['np']:7d} {r['H']:8.4f} {100 * r['H_err']:+6.1f}% {r['L']:7.4f} "
             f"{100 * r['L_err']:+6.1f}% {wall:9.1f}  {'yes' if ok else 'NO'}"
             + ("" if H / dp >= 10 else " (H/dp < 10: informative)"))
@@ -224,7 +224,7 @@ def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=None, T=No
         od, wall, s = run_flume(dp, workdir, H=H, T=T, order=order, tmax=tmax, flume=flume, gauges=w["gauges"],
                                 threads=threads, tag=f"harmonic_dp{dp:g}_H{H:g}_T{T:g}_L{flume:g}_o{order}_t{tmax:g}")
         r = analyse_flume(od, H, T, flume=flume, wait_free=True)
-        res[order] = dict(r, wall=wall, np=s["np"])
+        res[order] = dict(r, wall=wall, np=s["np"], dp=dp, order=order, a2_free_theory=a_free_theory)
         out(f"order {order}: np {s['np']}, H {r['H']:.4f} m, a2 bound {r['a2_bound'] * 1e3:.2f} mm (Stokes "
             f"{r['a2_bound_theory'] * 1e3:.2f}), a2 free {r['a2_free'] * 1e3:.2f} mm, {r['ngauges']} gauges, "
             f"wall {wall:.0f} s")
@@ -322,7 +322,9 @@ def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, pe
         E_tail = wave_energy(g, tmax - 2 * T, tmax)
         E_gen = wave_energy(g, gen - 2 * T, gen)
         res[awas] = dict(pat, antinode_wall=float(per[-4:].mean()) if len(per) else math.nan,
-                         per_period=per.tolist(), spread=spread, E_tail=E_tail, E_gen=E_gen, wall=wall, np=s["np"])
+                         per_period=per.tolist(), spread=spread, E_tail=E_tail, E_gen=E_gen, wall=wall, np=s["np"],
+                         dp=dp, awas=awas, x_node_theory=x_wall - f.L / 4, t_wall=tw, eta_wall=ew, t_stop=gen,
+                         H=H)
         r = res[awas]
         out(f"AWAS {'on ' if awas else 'off'}: antinode at x = {r['x_antinode']:.3f} m (wall {x_wall:g}), node at "
             f"{r['x_node']:.3f} m (theory {x_wall - f.L / 4:.3f}), reflection {r['reflection']:.2f}; antinode "
@@ -333,6 +335,68 @@ def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, pe
     out(f"energy left after generation stops, AWAS / no AWAS = {ratio:.3f} (pass < 0.10: "
         f"{'yes' if ratio < 0.1 else 'NO'})")
     return res, ratio
+
+
+# ------------------------------------------------------------------------------------------------- reports
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_hl(rows, png):
+    """|H error| and |L error| against wall time, one point per dp."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    w = [r["wall"] for r in rows]
+    ax.plot(w, [100 * abs(r["H_err"]) for r in rows], "o-", label="|H error|")
+    ax.plot(w, [100 * abs(r["L_err"]) for r in rows], "s-", label="|L error|")
+    for r in rows:
+        ax.annotate(f"dp {r['dp']:g}", (r["wall"], 100 * abs(r["H_err"])), fontsize=8)
+    ax.axhline(5, color="C0", ls=":", lw=1)
+    ax.axhline(3, color="C1", ls=":", lw=1)
+    ax.set_xscale("log")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("error vs linear theory [%]")
+    ax.set_title("piston flume: H and L against run time")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def plot_harmonic(res, png):
+    """Second-harmonic amplitude per gauge along the flume, order 1 (bound and free waves beat) and order 2."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for order, r in sorted(res.items()):
+        ax.plot(r["x"], 1e3 * r["A2_gauges"], "o-", ms=3,
+                label=f"order {order}: free {1e3 * r['a2_free']:.2f} mm, bound {1e3 * r['a2_bound']:.2f} mm")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("|second harmonic| [mm]")
+    ax.set_title("free second harmonic: Biesel (order 1) vs Madsen (order 2)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def plot_awas(res, png):
+    """Surface at the wall gauge, with and without AWAS; the paddle stops at the dashed line."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for awas, r in sorted(res.items()):
+        ax.plot(r["t_wall"], r["eta_wall"] / r["H"], lw=0.8,
+                label=f"AWAS {'on' if awas else 'off'} (energy after stop {r['E_tail']:.2e} m$^2$)")
+    ax.axvline(next(iter(res.values()))["t_stop"], color="k", ls="--", lw=1)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("eta / H at the wall")
+    ax.set_title("standing wave against a wall; generation stops at the dashed line")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
