@@ -245,6 +245,26 @@ class MotionDriver:
 
 
 # --------------------------------------------------------------------------------------------- construction
+def _check_paddle_depth(p, pm, paddle_pos, fluid_pos, dp, h):
+    """The piston's <depth> must be the still-water depth in front of the paddle: the fluid particles within
+    max(4h, 5dp) of the wet face along pistondir span depth - dp (particles sit dp/2 inside the water). A mismatch
+    of more than max(2 dp, 5 %) makes a different wave than the one asked for (the transfer function and the wave
+    length use <depth>), so it is an error."""
+    d = pm.direction
+    face = float((paddle_pos @ d).max())
+    s = fluid_pos @ d
+    strip = fluid_pos[(s > face) & (s < face + max(4.0 * h, 5.0 * dp))]
+    if len(strip) == 0:
+        raise CaseError(f"wave paddle mkbound {p.mkbound}: no fluid in front of the paddle's wet face (along "
+                        f"pistondir {tuple(float(v) for v in d)})", file=p.file, line=p.line, element="piston")
+    fluid_depth = float(strip[:, 2].max() - strip[:, 2].min() + dp)
+    if abs(fluid_depth - p.depth) > max(2.0 * dp, 0.05 * p.depth):
+        raise CaseError(f"wave paddle mkbound {p.mkbound}: <depth> is {p.depth:g} m but the fluid in front of the "
+                        f"paddle is {fluid_depth:.4g} m deep (particles z {strip[:, 2].min():.4g} .. "
+                        f"{strip[:, 2].max():.4g} m, dp {dp:g}); set <depth> to the still-water depth at the paddle",
+                        file=p.file, line=p.line, element="depth")
+
+
 def _number_fn(case):
     from .casedef.xmlutil import Ctx
     return Ctx(case.xml_path).number
@@ -322,6 +342,7 @@ def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=F
         pistons[k] = (p, pm)
         sel = moving_obj == k
         ppos = init.pos[sel]
+        _check_paddle_depth(p, pm, ppos, init.pos[is_fluid], dp, h)
         # the paddle's largest excursion must stay inside the domain
         reach = abs(pm.amp1) + abs(pm.amp2)
         if p.awas is not None:

@@ -125,6 +125,7 @@ def test_no_motion_no_driver(tmp_path):
     ("breaking", "cannot be generated"),
     ("gauge_dry", "not in the fluid"),
     ("gauge_out", "outside the simulation domain"),
+    ("depth", "deep"),
 ])
 def test_bad_input_one_caseerror(tmp_path, case, message):
     kw = {}
@@ -138,6 +139,8 @@ def test_bad_input_one_caseerror(tmp_path, case, message):
         kw.update(awas=True, gx=2.12)     # inside the end wall: in the domain, no fluid
     elif case == "gauge_out":
         kw.update(awas=True, gx=5.0)
+    elif case == "depth":
+        kw["paddles"] = PISTON.replace('<depth value="0.4"/>', '<depth value="0.6"/>')
     if case == "breaking":
         with pytest.raises(CaseError, match=message) as ei:
             out = make(tmp_path, **kw)

@@ -7,7 +7,8 @@
 # Outputs in $(OUT): ciem_BedWaveHeight.png (bed, H(x), crest/trough envelopes, breaking region),
 # ciem_PhaseEta.png (phase-averaged eta at the named gauges), ciem_VelProfiles.png (time-averaged velocity,
 # x = 49-64 m), ciem_MassTransport.png, ciem_Sxx.png (Eq. 9 and 10), ciem_PressFiltered.png (3 sensors), each with
-# its CSV. Averages use the whole periods after T0.
+# its CSV; ciem_Figures.csv (figures.py: offshore H, H oscillation, L, plunging point, mass transport against the
+# paper's numbers). Averages use the whole periods after T0.
 DP ?= 0.1
 TMAX ?= 24
 ALPHA ?= 0.028
@@ -25,7 +26,7 @@ SMOKE_FILES = ciem_Elevation.csv ciem_ElevationNamed.csv ciem_Vel.csv ciem_Press
 	ciem_WaveHeight.csv ciem_WaveHeight.png ciem_BedWaveHeight.csv ciem_BedWaveHeight.png \
 	ciem_PhaseEta.csv ciem_PhaseEta.png ciem_VelProfiles.csv ciem_VelProfiles.png \
 	ciem_MassTransport.csv ciem_MassTransport.png ciem_Sxx.csv ciem_Sxx.png \
-	ciem_PressFiltered.csv ciem_PressFiltered.png AWAS_mkbound1.csv
+	ciem_PressFiltered.csv ciem_PressFiltered.png ciem_Figures.csv AWAS_mkbound1.csv
 
 .PHONY: all case gencase run gauges measure analyse smoke clean
 
@@ -64,6 +65,7 @@ analyse: gauges measure
 	$(SPH) analyse sxx $(OUT)/ciem_Vel.csv $(OUT)/ciem_Elevation.csv -T $(PERIOD) --t0 $(T0) \
 		--bedz $(HERE)bed_xz.csv -o $(OUT)/ciem_Sxx
 	$(SPH) analyse filter $(OUT)/ciem_Press.csv --fcut $(FCUT) -o $(OUT)/ciem_PressFiltered
+	$(PY) $(HERE)figures.py $(OUT)/ciem --t0 $(T0) --period $(PERIOD)
 
 # CI: the whole chain at dp 0.2 for 3 s. PERIOD=1 only so the averaging commands have whole "periods" to work on
 # (the numbers are meaningless at this length; the target checks that every file appears and is not empty).
