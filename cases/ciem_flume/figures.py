@@ -85,11 +85,14 @@ def main(argv=None):
         rows.append((name, value, target, note))
         print(f"{name:<44} {value:>10.4g}   {target:<22} {note}")
 
-    flat = (x >= 5) & (x <= 30)
-    put("offshore H, mean x 5-30 m [m]", float(np.mean(H[flat])), "0.55 (+-10 %)",
-        f"{100 * (np.mean(H[flat]) / H_TARGET - 1):+.1f} %, {int(np.min(wh['n_waves'][flat]))}+ waves per gauge")
-    fl = (x >= 5) & (x <= FLAT_END)
-    H0, A, lam = spatial_oscillation(x[fl], H[fl])
+    ok = np.isfinite(H)                  # gauges the wave has not reached yet (short runs) have no H
+    flat = (x >= 5) & (x <= 30) & ok
+    Hoff = float(np.mean(H[flat])) if flat.any() else math.nan
+    put("offshore H, mean x 5-30 m [m]", Hoff, "0.55 (+-10 %)",
+        f"{100 * (Hoff / H_TARGET - 1):+.1f} %, {int(np.min(wh['n_waves'][flat])) if flat.any() else 0}+ waves "
+        f"per gauge")
+    fl = (x >= 5) & (x <= FLAT_END) & ok
+    H0, A, lam = spatial_oscillation(x[fl], H[fl]) if fl.sum() >= 4 else (math.nan,) * 3
     put("H oscillation amplitude, x <= 32.9 m [m]", A, "~0.12 (paper)")
     put("H oscillation wavelength [m]", lam, "~15 (paper); L/2 = %.2f" % (f.L / 2))
     put("reflection estimate A / H0", A / H0, "~0.20 (paper)")
@@ -100,8 +103,8 @@ def main(argv=None):
     put("L, flat part (incident wave) [m]", L, "29-30; linear 29.08")
     put("reflection |a_r/a_i| from the same fit", R, "~0.20 (paper)")
     seaward = x <= BREAKING[1] + 3
-    i_crest = int(np.argmax(np.where(seaward & (x > 40), crest, -np.inf)))
-    i_H = int(np.argmax(np.where(seaward & (x > 40), H, -np.inf)))
+    i_crest = int(np.argmax(np.where(seaward & (x > 40) & np.isfinite(crest), crest, -np.inf)))
+    i_H = int(np.argmax(np.where(seaward & (x > 40) & ok, H, -np.inf)))
     put("x of the highest crest envelope [m]", float(x[i_crest]), "52.82-57.78 (bar crest 55.9)")
     put("x of the largest H shoreward of 40 m [m]", float(x[i_H]), "52.82-57.78")
     mt = read_table(f"{P}_MassTransport.csv", need=("x", "mt", "mt_linear"))
