@@ -72,7 +72,7 @@ class Simulation:
     """
 
     def __init__(self, cfg: SolverConfig, pos, vel, rho, idp, is_bound, time: float = 0.0, moving_obj=None,
-                 normals=None, bdist=None):
+                 normals=None, bdist=None, adopt: bool = False):
         self.cfg = cfg
         self.ch = cfg.choices
         self.C = cfg.constants()
@@ -89,22 +89,39 @@ class Simulation:
         self.nchunk = max(1, nb.get_num_threads())
 
         is_bound = np.asarray(is_bound, dtype=bool)
-        order = np.concatenate([np.nonzero(is_bound)[0], np.nonzero(~is_bound)[0]])
-        n = len(order)
+        n = len(is_bound)
         self.ntotal = n
         self.nbound = int(is_bound.sum())
         self.n = n
-        # reordered copies in the solver's dtypes, gathering in the input's dtype (no float64 temporaries)
-        self.pos = np.empty((n, 3))
-        self.vel = np.empty((n, 3))
-        self.rho = np.empty(n)
-        self.idp = np.empty(n, dtype=np.int64)
-        for dst, src in ((self.pos, pos), (self.vel, vel), (self.rho, rho), (self.idp, idp)):
-            dst[...] = np.asarray(src)[order]
+        front = bool(is_bound[:self.nbound].all())     # boundary block already first (gencase's order)
+        order = None if front else np.concatenate([np.nonzero(is_bound)[0], np.nonzero(~is_bound)[0]])
+        del is_bound
+
+        def bound_rows(a, dtype):
+            """The boundary block's rows of a per-particle input, in the solver's order: always a copy (the sorts
+            permute it in place; the caller's array must stay as it was)."""
+            a = np.asarray(a, dtype=dtype)
+            return np.array(a[:self.nbound] if order is None else a[order][:self.nbound], order="C", copy=True)
+
+        def state_array(src, shape, dtype):
+            src = np.asarray(src)
+            if front:
+                if adopt and src.dtype == dtype and src.shape == shape and src.flags.c_contiguous:
+                    return src                     # take the caller's array: no second copy at start-up
+                return np.array(src, dtype=dtype, order="C").reshape(shape)
+            dst = np.empty(shape, dtype=dtype)
+            dst[...] = src[order]                  # gathered in the input's dtype (no float64 temporaries)
+            return dst
+
+        # the state in the solver's dtypes and order (boundary block first)
+        self.pos = state_array(pos, (n, 3), np.float64)
+        self.vel = state_array(vel, (n, 3), np.float64)
+        self.rho = state_array(rho, (n,), np.float64)
+        self.idp = state_array(idp, (n,), np.int64)
         self.motion = None
-        if moving_obj is not None and np.any(np.asarray(moving_obj)[order][:self.nbound] >= 0):
+        if moving_obj is not None and np.any(bound_rows(moving_obj, np.int64) >= 0):
             # moving particles: initial positions and object index, kept for the boundary block only
-            self.bound_obj = np.ascontiguousarray(np.asarray(moving_obj, dtype=np.int64)[order][:self.nbound])
+            self.bound_obj = bound_rows(moving_obj, np.int64)
             self.bound_pos0 = self.pos[:self.nbound].copy()
             self.nmoving_obj = int(self.bound_obj.max()) + 1
         else:
@@ -115,8 +132,8 @@ class Simulation:
             from .mdbc import DET_LIMIT, build_mdbc, check_normals
             if normals is None or bdist is None:
                 raise ValueError("an mDBC scene needs normals and bdist for its boundary particles")
-            self.bound_normal = np.ascontiguousarray(np.asarray(normals, dtype=np.float64)[order][:self.nbound])
-            self.bound_bdist = np.ascontiguousarray(np.asarray(bdist, dtype=np.float64)[order][:self.nbound])
+            self.bound_normal = bound_rows(normals, np.float64)
+            self.bound_bdist = bound_rows(bdist, np.float64)
             check_normals(self.bound_normal, self.bound_bdist, self.nbound)
             self.mdbc_density = build_mdbc(self.ch)
             self.mdbc_limits = (float(cfg.extra.get("mdbc_det_limit", DET_LIMIT)),

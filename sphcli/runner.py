@@ -58,7 +58,8 @@ class Run:
         self.motion = build_motion_driver(self.case, init, self.outdir, h=self.cfg.h, log=log)
         if self.motion is not None:
             mdbc["moving_obj"] = self.motion.moving_obj
-        self.sim = Simulation(self.cfg, init.pos, init.vel, init.rhop, init.idp, is_bound, **mdbc)
+        # adopt: the solver takes the float64 positions of the initial file instead of copying them (start-up peak)
+        self.sim = Simulation(self.cfg, init.pos, init.vel, init.rhop, init.idp, is_bound, adopt=True, **mdbc)
         if self.motion is not None:
             self.motion.attach(self.sim)
         # the solver has its own copies now: keep only the case facts of the initial file (memory per particle)
