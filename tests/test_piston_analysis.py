@@ -56,3 +56,30 @@ def test_harmonics_fit():
     a0, a1, a2 = harmonics(t, 0.1 + 0.3 * np.cos(w * t + 0.4) + 0.05 * np.cos(2 * w * t - 1.0), w)
     assert a0 == pytest.approx(0.1) and abs(a1) == pytest.approx(0.3) and np.angle(a1) == pytest.approx(0.4)
     assert abs(a2) == pytest.approx(0.05) and np.angle(a2) == pytest.approx(-1.0)
+
+
+@pytest.mark.parametrize("R, phi", [(1.0, 0.0), (0.3, 0.0), (0.6, 0.8)])
+def test_standing_pattern_nodes_and_antinodes(tmp_path, R, phi):
+    # eta = a [cos(w t - k s) + R cos(w t + k s + phi)], s = x - x_wall: antinode where 2ks + phi = 0, i.e.
+    # s = -phi/(2k); node a quarter wave length further from the wall; |a_r/a_i| = R; antinode height 2a(1+R)
+    from sphcli.validation.waves import read_gauges, standing_pattern
+    k = theory.wave_number(T, D)
+    w = 2 * math.pi / T
+    a, xw = 0.04, 4.0
+    xs = np.round(np.arange(0.5, 3.91, 0.25), 3)
+    write_gauges(tmp_path, xs, lambda x, t: a * (np.cos(w * t - k * (x - xw)) + R * np.cos(w * t + k * (x - xw) + phi)),
+                 tmax=12.0)
+    p = standing_pattern(read_gauges(tmp_path), T, D, xw, 6.0, 12.0)
+    # eta is read relative to each gauge's value at t = 0 (a constant offset: no first-harmonic content)
+    assert p["x_antinode"] == pytest.approx(xw - phi / (2 * k), abs=1e-6)
+    assert p["x_node"] == pytest.approx(xw - phi / (2 * k) - math.pi / (2 * k), abs=1e-6)
+    assert p["reflection"] == pytest.approx(R, rel=1e-6)
+    assert p["antinode_fit"] == pytest.approx(2 * a * (1 + R), rel=1e-6)
+
+
+def test_wave_energy_is_variance_without_mean_level(tmp_path):
+    # a sinusoid of amplitude a has var = a^2 / 2 whatever the mean level (a paddle left displaced shifts it)
+    from sphcli.validation.waves import read_gauges, wave_energy
+    w = 2 * math.pi / T
+    write_gauges(tmp_path, [1.0, 2.0], lambda x, t: -0.02 * (t > 0.1) + 0.03 * np.sin(w * t + x), tmax=12.0)
+    assert wave_energy(read_gauges(tmp_path), 3.0, 12.0) == pytest.approx(0.03 ** 2 / 2, rel=2e-3)
