@@ -10,9 +10,12 @@
   with AWAS, it drifts without; after the paddle stops the wave energy left with AWAS is below 10 % of the run
   without (at dp 0.04: node 3.26 m vs 3.29 m, 1.80 H, spread 17 % vs 46 %, energy ratio 0.032).
 
-Tolerances at this dp (H/dp = 2): the wave decays ~10-15 % over the flume, so "near twice H" is 2H within 25 %;
-node within 0.05 L (14 cm, 3.5 dp) of theory; the per-period spread with AWAS below 25 % and below the spread
-without AWAS.
+The second-order test runs at dp 0.05 (H/dp 2: ratio 0.13 there). The AWAS test needs dp 0.04: at dp 0.05 the
+run without AWAS detunes (its antinode falls from 2.0 H to 0.9 H over the generation), so little energy is left in
+it at the stop and the ratio is 0.135 although AWAS absorbs as well as at dp 0.04 (energy left 2.8e-5 m^2 vs
+2.2e-5). Tolerances at these dp: the wave decays ~10-15 % over the flume, so "near twice H" is 2H within 25 %; node
+and antinode within 0.05 L (14 cm, 3.5 dp) of theory; the per-period spread with AWAS below 25 % and below the
+spread without AWAS.
 """
 from __future__ import annotations
 
@@ -22,7 +25,8 @@ import pytest
 from solver.waves import theory
 from sphcli.validation import waves
 
-DP = 0.05
+DP = 0.05            # second-order test
+DP_AWAS = 0.04
 
 
 @pytest.mark.slow
@@ -44,7 +48,7 @@ def test_second_order_paddle_removes_the_free_second_harmonic(tmp_path):
 
 @pytest.mark.slow
 def test_awas_standing_wave_and_absorption(tmp_path):
-    res, ratio = waves.awas_check(dp=DP, workdir=tmp_path, threads=2, out=print)
+    res, ratio = waves.awas_check(dp=DP_AWAS, workdir=tmp_path, threads=2, out=print)
     H, T = 0.1, 1.5
     L = theory.wave_length(T, waves.DEPTH)
     flume = 4.0
