@@ -161,3 +161,17 @@ def test_ev_metric():
     ev, err = fields.ev_metric(x, V, x, V + 0.01)
     assert err == pytest.approx(0.01)
     assert ev == pytest.approx(0.01 * 15 / np.trapezoid(np.abs(V), x), rel=1e-12)
+
+
+def test_layer_fluxes_exact_on_a_lattice():
+    # particles on a dp lattice, u = 0.2 m/s above z = -0.3 and -0.05 m/s below, depth 1 m: the flux above is
+    # 0.2 * 0.3 = 0.06 m^2/s and below -0.05 * 0.7 = -0.035, counted exactly when dx is a multiple of dp
+    from sphcli.analysis.depth import layer_fluxes
+    dp = 0.01
+    xg, zg = np.meshgrid(np.arange(dp / 2, 2, dp), np.arange(-1 + dp / 2, 0, dp), indexing="ij")
+    pos = np.column_stack([xg.ravel(), np.zeros(xg.size), zg.ravel()])
+    vel = np.zeros_like(pos)
+    vel[:, 0] = np.where(pos[:, 2] > -0.3, 0.2, -0.05)
+    qa, qb = layer_fluxes(pos, vel, np.full(len(pos), dp * dp), [0.5, 1.0], 0.2, [-0.3, -0.3])
+    np.testing.assert_allclose(qa, 0.06, rtol=1e-9)
+    np.testing.assert_allclose(qb, -0.035, rtol=1e-9)

@@ -12,9 +12,13 @@
   wave number by a 1-D search (paper: "L = 30 m"; linear theory 29.08 m; the issue: 29-30 m);
 * plunging point: x of the highest crest envelope and of the largest H, against the bar crest (55.90 m of the
   reconstructed bed) and the paper's breaking region 52.82-57.78 m;
-* onshore mass transport before breaking: the depth-integrated mean flux of ciem_MassTransport.csv at the
-  velocity lines seaward of the breaking region, against linear theory E / (rho c) (0.074 m^3/(m s) for H 0.55 m)
-  and the paper's 0.095.
+* onshore mass transport (Fig. 10): the time-averaged volume flux above the wave trough (the trough envelope of
+  ciem_WaveHeight.csv) through sections x = 40..64 m, 0.5 m wide, summed over the fluid particles of the part files
+  after T0 (:func:`sphcli.analysis.depth.layer_fluxes`); the undertow below the trough is printed beside it (mass
+  conservation in the closed flume: they should balance). Before breaking (x < 52.82 m) against linear theory
+  g H^2 T / (8 L) (0.074 m^3/(m s) for H 0.55 m) and the paper's 0.095. (ciem_MassTransport.csv integrates the
+  positive mean velocity at the in-run velocity points, which lie below the trough: once the wave train is
+  established that is the undertow region, so it reads ~0 there.)
 """
 from __future__ import annotations
 
@@ -69,6 +73,33 @@ def wave_length(t, etas, xs, T, t0):
     return 2 * math.pi / best[1], best[2]
 
 
+def particle_mass_transport(outdir, x_wh, trough, t0, T, xs=np.arange(40.0, 64.01, 1.0), dx=0.5):
+    """Time-averaged layer fluxes above / below the trough from the part files in [t0, t0 + N T]."""
+    from sphcli.analysis.depth import layer_fluxes
+    from sphcli.partio import TYPE_FLUID, list_parts, read_particles
+    parts = list_parts(outdir)
+    z_split = np.interp(xs, x_wh, trough)
+    times = []
+    for _, p in parts:
+        import h5py
+        with h5py.File(p, "r") as f:
+            times.append(float(f.attrs["time"]))
+    times = np.array(times)
+    if len(times) == 0 or times[-1] - t0 < T:
+        return xs, np.zeros(len(xs)), np.zeros(len(xs)), 0
+    n = int(np.floor((times[-1] - t0) / T + 1e-6))
+    use = [k for k, t in enumerate(times) if t0 - 1e-6 <= t < t0 + n * T - 1e-6]
+    qa, qb = np.zeros(len(xs)), np.zeros(len(xs))
+    for k in use:
+        d = read_particles(parts[k][1])
+        fl = d.type == TYPE_FLUID
+        vol = d.constants["massfluid"] / d.rhop[fl].astype(float)
+        a_, b_ = layer_fluxes(d.pos[fl], d.vel[fl].astype(float), vol, xs, dx, z_split)
+        qa += a_
+        qb += b_
+    return xs, qa / len(use), qb / len(use), len(use)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("prefix")
@@ -107,12 +138,16 @@ def main(argv=None):
     i_H = int(np.argmax(np.where(seaward & (x > 40) & ok, H, -np.inf)))
     put("x of the highest crest envelope [m]", float(x[i_crest]), "52.82-57.78 (bar crest 55.9)")
     put("x of the largest H shoreward of 40 m [m]", float(x[i_H]), "52.82-57.78")
-    mt = read_table(f"{P}_MassTransport.csv", need=("x", "mt", "mt_linear"))
-    before = mt["x"] < BREAKING[0]
-    if before.any():
-        put("mass transport before breaking [m3/(m s)]", float(np.mean(mt["mt"][before])), "0.074 (lin.) - 0.095",
-            f"x {mt['x'][before].min():g}-{mt['x'][before].max():g} m; linear theory at the local H "
-            f"{np.mean(mt['mt_linear'][before]):.4f}")
+    xs_mt, qa, qb, nparts = particle_mass_transport(Path(P).parent, x, wh["trough"], a.t0, a.period)
+    if nparts:
+        before = (xs_mt >= 40) & (xs_mt < BREAKING[0])
+        surf = (xs_mt >= 60) & (xs_mt <= 64)
+        put("mass transport above trough, x 40-52.5 m [m3/(m s)]", float(np.mean(qa[before])),
+            "0.074 (lin.) - 0.095", f"undertow below the trough {np.mean(qb[before]):.4f}; {nparts} parts")
+        put("mass transport above trough, x 60-64 m [m3/(m s)]", float(np.mean(qa[surf])), "~0.12 (paper)",
+            f"undertow {np.mean(qb[surf]):.4f}")
+        atomic_write_text(f"{P}_MassTransportParticles.csv", "x [m];MT above trough [m3/(s m)];undertow [m3/(s m)]\n"
+                          + "".join(f"{xx:g};{q1:.6g};{q2:.6g}\n" for xx, q1, q2 in zip(xs_mt, qa, qb)))
     put("linear mass transport at H 0.55 m, h 2.65 m", H_TARGET ** 2 * theory.G / (8 * f.c), "0.074")
     atomic_write_text(f"{P}_Figures.csv", "quantity;value;paper / target;note\n"
                       + "".join(f"{r[0]};{r[1]:.6g};{r[2]};{r[3]}\n" for r in rows))

@@ -104,3 +104,19 @@ def mass_transport(z, ubar, zb=None):
     z = np.asarray(z, float)
     up = np.maximum(np.asarray(ubar, float), 0.0)
     return float(np.trapezoid(up, z) if hasattr(np, "trapezoid") else np.trapz(up, z))
+
+
+def layer_fluxes(pos, vel, vol, xs, dx, z_split):
+    """Volume fluxes per unit width through the sections x = xs (2D particles), above and below z_split(x):
+    q = sum(u_i V_i) / dx over the particles with |x_i - x| < dx/2 (m^3/(s m)). Time-averaged above the wave trough
+    this is the Eulerian onshore mass transport of Altomare et al. (2023), Fig. 10; below it the undertow, which
+    balances it in a closed flume. Returns (q_above, q_below), one value per x."""
+    x = pos[:, 0]
+    qa, qb = np.zeros(len(xs)), np.zeros(len(xs))
+    for j, (x0, zs) in enumerate(zip(xs, z_split)):
+        sel = np.abs(x - x0) < 0.5 * dx
+        flux = vel[sel, 0] * vol[sel]
+        up = pos[sel, 2] > zs
+        qa[j] = flux[up].sum() / dx
+        qb[j] = flux[~up].sum() / dx
+    return qa, qb
