@@ -32,7 +32,7 @@ DP_AWAS = 0.04
 @pytest.mark.slow
 def test_second_order_paddle_removes_the_free_second_harmonic(tmp_path):
     # a 14 m flume and gauges over x = 1 .. 5 m (half the 8.3 m beat of bound and free waves) keep it affordable
-    res, ratio = waves.harmonic_check(dp=DP, workdir=tmp_path, threads=2, flume=14.0, tmax=13.0,
+    res, ratio = waves.harmonic_check(dp=DP, workdir=tmp_path, parallel=True, flume=14.0, tmax=13.0,
                                       gauges=tuple(np.round(np.arange(1.0, 5.01, 0.25), 3)), out=print)
     H = waves.HARMONIC_WAVE["H"]
     f = theory.wave_facts(H, waves.HARMONIC_WAVE["T"], waves.DEPTH)
@@ -48,7 +48,7 @@ def test_second_order_paddle_removes_the_free_second_harmonic(tmp_path):
 
 @pytest.mark.slow
 def test_awas_standing_wave_and_absorption(tmp_path):
-    res, ratio = waves.awas_check(dp=DP_AWAS, workdir=tmp_path, threads=2, out=print)
+    res, ratio = waves.awas_check(dp=DP_AWAS, workdir=tmp_path, parallel=True, out=print)
     H, T = 0.1, 1.5
     L = theory.wave_length(T, waves.DEPTH)
     flume = 4.0

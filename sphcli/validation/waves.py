@@ -102,6 +102,22 @@ def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauge
     return out, wall, summary
 
 
+def _run_flume_kw(kw):
+    return run_flume(**kw)
+
+
+def run_flumes(jobs: list[dict], parallel: bool = False):
+    """run_flume for each keyword dict; with ``parallel`` two at a time in separate processes of one thread each
+    (small flumes: the per-step work is too short for two threads to pay, two processes use both cores)."""
+    if not parallel or len(jobs) < 2:
+        return [run_flume(**kw) for kw in jobs]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    jobs = [dict(kw, threads=1) for kw in jobs]
+    with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as ex:
+        return list(ex.map(_run_flume_kw, jobs))
+
+
 def read_gauges(outdir) -> dict[float, tuple[np.ndarray, np.ndarray]]:
     """{x: (t, eta)} from the GaugesSWL_x*.csv of a run; eta from each gauge's reading at t = 0."""
     out = {}
@@ -207,7 +223,7 @@ HARMONIC_WAVE = dict(H=0.1, T=2.2, flume=17.0, tmax=16.0, gauges=tuple(np.round(
 
 
 def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=None, T=None, flume=None, tmax=None,
-                   gauges=None, out=print):
+                   gauges=None, out=print, parallel=False):
     """Free second-harmonic amplitude, waveorder 1 vs 2 (pass: order 2 at most half of order 1)."""
     w = dict(HARMONIC_WAVE)
     for key, val in (("H", H), ("T", T), ("flume", flume), ("tmax", tmax), ("gauges", gauges)):
@@ -220,9 +236,11 @@ def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=None, T=No
     out(f"piston flume h = {DEPTH} m, H = {H} m, T = {T} s, kh = {f.k * DEPTH:.3f}, flume {flume} m, TimeMax {tmax} s;"
         f" spurious free 2nd harmonic of first-order generation (Madsen 1971) ~ {a_free_theory * 1e3:.2f} mm")
     res = {}
-    for order in (1, 2):
-        od, wall, s = run_flume(dp, workdir, H=H, T=T, order=order, tmax=tmax, flume=flume, gauges=w["gauges"],
-                                threads=threads, tag=f"harmonic_dp{dp:g}_H{H:g}_T{T:g}_L{flume:g}_o{order}_t{tmax:g}")
+    runs = run_flumes([dict(dp=dp, workdir=workdir, H=H, T=T, order=order, tmax=tmax, flume=flume,
+                            gauges=w["gauges"], threads=threads,
+                            tag=f"harmonic_dp{dp:g}_H{H:g}_T{T:g}_L{flume:g}_o{order}_t{tmax:g}")
+                       for order in (1, 2)], parallel)
+    for order, (od, wall, s) in zip((1, 2), runs):
         r = analyse_flume(od, H, T, flume=flume, wait_free=True)
         res[order] = dict(r, wall=wall, np=s["np"], dp=dp, order=order, a2_free_theory=a_free_theory)
         out(f"order {order}: np {s['np']}, H {r['H']:.4f} m, a2 bound {r['a2_bound'] * 1e3:.2f} mm (Stokes "
@@ -277,7 +295,7 @@ def standing_pattern(g, T, depth, x_wall, ta, tb):
 
 
 def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, periods=14, tail=None, flume=4.0,
-               out=print):
+               out=print, parallel=False):
     """A flume closed by a vertical wall, with and without AWAS.
 
     * Standing pattern during generation, over the last 4 generated periods: antinode and node positions from the
@@ -300,10 +318,11 @@ def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, pe
         f"{dp:g}; generation {gen:g} s, then {tail} periods with the paddle stopped (AWAS on or off); round trip "
         f"2 flume/cg = {round_trip:.2f} s")
     res = {}
-    for awas in (False, True):
-        od, wall, s = run_flume(dp, workdir, H=H, T=T, tmax=tmax, flume=flume, gauges=xs, awas=awas,
-                                duration=gen, threads=threads,
-                                tag=f"awas_dp{dp:g}_T{T:g}_p{periods}_t{tail}_{'on' if awas else 'off'}")
+    runs = run_flumes([dict(dp=dp, workdir=workdir, H=H, T=T, tmax=tmax, flume=flume, gauges=xs, awas=awas,
+                            duration=gen, threads=threads,
+                            tag=f"awas_dp{dp:g}_T{T:g}_p{periods}_t{tail}_{'on' if awas else 'off'}")
+                       for awas in (False, True)], parallel)
+    for awas, (od, wall, s) in zip((False, True), runs):
         g = read_gauges(od)
         xw = max(g)
         tw, ew = g[xw]
