@@ -62,7 +62,8 @@ class Run:
         self.sim = Simulation(self.cfg, init.pos, init.vel, init.rhop, init.idp, is_bound, adopt=True, **mdbc)
         if self.motion is not None:
             self.motion.attach(self.sim)
-        # the solver has its own copies now: keep only the case facts of the initial file (memory per particle)
+        # the solver holds the state now (its positions are the initial file's array, adopted): keep only the case
+        # facts of the initial file (memory per particle)
         del is_bound, mdbc
         init.pos = init.vel = init.rhop = init.idp = None
         init.extra = {}

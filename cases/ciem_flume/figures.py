@@ -34,6 +34,7 @@ from solver.waves import theory  # noqa: E402
 from sphcli.analysis.io import read_table  # noqa: E402
 from sphcli.fileutil import atomic_write_text  # noqa: E402
 from sphcli.measure.csvio import read_measure_csv  # noqa: E402
+from sphcli.validation.waves import fit_wavenumber, harmonics, incident_reflected  # noqa: E402
 
 DEPTH, H_TARGET, T_WAVE = 2.65, 0.55, 6.0
 FLAT_END = 32.86            # end of the flat bed (reconstructed profile)
@@ -55,33 +56,28 @@ def spatial_oscillation(x, H):
 
 
 def wave_length(t, etas, xs, T, t0):
-    """Incident wave length from the first harmonics at xs (incident + reflected fit, 1-D search on k)."""
+    """Incident wave length and reflection from the first harmonics at xs over the whole periods after t0
+    (:func:`sphcli.validation.waves.fit_wavenumber` around linear theory)."""
     sel = t >= t0
     n = int(np.floor((t[sel][-1] - t[sel][0]) / T))
     sel &= t < t[sel][0] + n * T                       # whole periods only
     om = 2 * math.pi / T
-    A = np.array([np.linalg.lstsq(np.column_stack([np.ones(sel.sum()), np.cos(om * t[sel]), -np.sin(om * t[sel])]),
-                                  e[sel], rcond=None)[0][1:] @ [1, 1j] for e in etas])
-    k_lin = theory.wave_number(T, DEPTH)
-    best = None
-    for k in np.linspace(0.85 * k_lin, 1.15 * k_lin, 1201):
-        M = np.column_stack([np.exp(-1j * k * xs), np.exp(1j * k * xs)])
-        c, *_ = np.linalg.lstsq(M, A, rcond=None)
-        r = float(np.linalg.norm(M @ c - A))
-        if best is None or r < best[0]:
-            best = (r, k, abs(c[1] / c[0]))
-    return 2 * math.pi / best[1], best[2]
+    A = np.array([harmonics(t[sel], e[sel], om)[1] for e in etas])
+    k = fit_wavenumber(xs, A, theory.wave_number(T, DEPTH))
+    _, ai, ar = incident_reflected(xs, A, k)
+    return 2 * math.pi / k, abs(ar / ai)
 
 
 def particle_mass_transport(outdir, x_wh, trough, t0, T, xs=np.arange(40.0, 64.01, 1.0), dx=0.5):
     """Time-averaged layer fluxes above / below the trough from the part files in [t0, t0 + N T]."""
+    import h5py
+
     from sphcli.analysis.depth import layer_fluxes
     from sphcli.partio import TYPE_FLUID, list_parts, read_particles
     parts = list_parts(outdir)
     z_split = np.interp(xs, x_wh, trough)
     times = []
     for _, p in parts:
-        import h5py
         with h5py.File(p, "r") as f:
             times.append(float(f.attrs["time"]))
     times = np.array(times)

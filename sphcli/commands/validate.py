@@ -118,27 +118,25 @@ def waves_cmd(dps, outdir, threads, check):
     from ..validation import waves
     out = Path(outdir)
     work = out / "runs"
+
+    def report(name, rows, keys, plot, data):
+        _write_csv(rows, out / f"waves_{name}.csv", keys)
+        plot(data, out / f"waves_{name}.png")
+        click.echo(f"wrote {out / f'waves_{name}.csv'} and {out / f'waves_{name}.png'}")
+
     if check in ("hl", "all"):
         rows = waves.validate(dps=dps or (0.02, 0.01), workdir=work, threads=threads, out=click.echo)
-        _write_csv(rows, out / "waves_hl.csv", ["dp", "H_over_dp", "np", "wall", "H", "H_err", "L", "L_theory",
-                                               "L_err", "reflection", "ngauges", "ok"])
-        waves.plot_hl(rows, out / "waves_hl.png")
-        click.echo(f"wrote {out / 'waves_hl.csv'} and {out / 'waves_hl.png'}")
+        report("hl", rows, ["dp", "H_over_dp", "np", "wall", "H", "H_err", "L", "L_theory", "L_err", "reflection",
+                            "ngauges", "ok"], waves.plot_hl, rows)
     if check in ("harmonic", "all"):
         res, ratio = waves.harmonic_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
-        rows = [dict(r, ratio=ratio) for _, r in sorted(res.items())]
-        _write_csv(rows, out / "waves_harmonic.csv", ["order", "dp", "np", "wall", "H", "a2_bound",
-                                                     "a2_bound_theory", "a2_free", "a2_free_theory", "ratio"])
-        waves.plot_harmonic(res, out / "waves_harmonic.png")
-        click.echo(f"wrote {out / 'waves_harmonic.csv'} and {out / 'waves_harmonic.png'}")
+        report("harmonic", [dict(r, ratio=ratio) for _, r in sorted(res.items())],
+               ["order", "dp", "np", "wall", "H", "a2_bound", "a2_bound_theory", "a2_free", "a2_free_theory",
+                "ratio"], waves.plot_harmonic, res)
     if check in ("awas", "all"):
         res, ratio = waves.awas_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
-        rows = [dict(r, ratio=ratio) for _, r in sorted(res.items())]
-        _write_csv(rows, out / "waves_awas.csv", ["awas", "dp", "np", "wall", "x_antinode", "x_node",
-                                                 "x_node_theory", "reflection", "antinode_wall", "spread",
-                                                 "E_gen", "E_tail", "ratio"])
-        waves.plot_awas(res, out / "waves_awas.png")
-        click.echo(f"wrote {out / 'waves_awas.csv'} and {out / 'waves_awas.png'}")
-
+        report("awas", [dict(r, ratio=ratio) for _, r in sorted(res.items())],
+               ["awas", "dp", "np", "wall", "x_antinode", "x_node", "x_node_theory", "reflection", "antinode_wall",
+                "spread", "E_gen", "E_tail", "ratio"], waves.plot_awas, res)
 
 COMMANDS = [validate_cmd]

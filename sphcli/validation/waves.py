@@ -11,10 +11,10 @@
   (wave number 2k) and free (the linear-dispersion wave number of 2 omega) parts, incident and reflected.
   eta is measured from each gauge's own reading at t = 0.
 * :func:`validate` (``python -m sphcli.validation.waves [dp ...]``): H and L errors and wall time per dp.
-* :func:`awas_check` (benchmarks/bench_waves.py): a flume closed by a vertical wall; generation for a few periods,
-  then the paddle stops (duration); with and without AWAS: the antinode height at the wall during generation
-  (standing wave: ~2H) and the wave energy left after generation stops (mean eta^2 over all gauges in the last
-  periods), AWAS / no AWAS.
+* :func:`harmonic_check`: the free second harmonic with waveorder 1 and 2 (see ``HARMONIC_WAVE``).
+* :func:`awas_check` (benchmarks/bench_waves.py): a flume closed by a vertical wall; generation, then the paddle
+  stops (duration); with and without AWAS: node/antinode positions, the antinode height at the wall per period,
+  and the wave energy left after generation stops (variance of eta over all gauges), AWAS / no AWAS.
 """
 from __future__ import annotations
 
@@ -28,6 +28,7 @@ from lxml import etree
 
 from solver.waves import theory
 
+from ..analysis.io import plt_figure, save_png
 from ..runner import Run
 from .cases import prepare
 
@@ -136,6 +137,32 @@ def harmonics(t, eta, omega):
     return c[0], c[1] + 1j * c[2], c[3] + 1j * c[4]
 
 
+def incident_reflected(xs, A1, k):
+    """Least-squares split of first-harmonic amplitudes A1(x) into a_i e^{-ikx} + a_r e^{ikx}:
+    (residual norm, a_i, a_r)."""
+    M = np.column_stack([np.exp(-1j * k * xs), np.exp(1j * k * xs)])
+    (ai, ar), *_ = np.linalg.lstsq(M, A1, rcond=None)
+    return float(np.linalg.norm(M @ np.array([ai, ar]) - A1)), ai, ar
+
+
+def fit_wavenumber(xs, A1, k0, span=0.15, n=601):
+    """The k in k0 (1 +- span) that minimises the :func:`incident_reflected` residual: a grid of n, then a
+    golden-section refinement around its best point."""
+    xs = np.asarray(xs, float)
+    A1 = np.asarray(A1)
+    resid = lambda kk: incident_reflected(xs, A1, kk)[0]  # noqa: E731
+    ks = np.linspace((1 - span) * k0, (1 + span) * k0, n)
+    j = int(np.argmin([resid(kk) for kk in ks]))
+    lo, hi = ks[max(j - 1, 0)], ks[min(j + 1, len(ks) - 1)]
+    for _ in range(40):
+        m1, m2 = lo + 0.382 * (hi - lo), lo + 0.618 * (hi - lo)
+        if resid(m1) < resid(m2):
+            hi = m2
+        else:
+            lo = m1
+    return 0.5 * (lo + hi)
+
+
 def analyse_flume(outdir, H, T, depth=DEPTH, flume=FLUME, ramp=1.0, start=0.0, tend=None,
                   wait_free=False) -> dict:
     """H, L and second-harmonic split from a piston-flume run (see the module docstring). With ``wait_free`` the
@@ -166,30 +193,15 @@ def analyse_flume(outdir, H, T, depth=DEPTH, flume=FLUME, ramp=1.0, start=0.0, t
     # first harmonic: incident + reflected waves a_i e^{-ikx} + a_r e^{ikx} (a little reflection from the end wall
     # reaches the gauges early: the wave's precursor travels faster than cg); k by a 1-D search around the phase slope
     k_slope = -np.polyfit(xs, np.unwrap(np.angle(A1)), 1)[0]
-
-    def fit1(kk):
-        M = np.column_stack([np.exp(-1j * kk * xs), np.exp(1j * kk * xs)])
-        c, *_ = np.linalg.lstsq(M, A1, rcond=None)
-        return float(np.linalg.norm(M @ c - A1)), c
-
-    ks = np.linspace(0.85 * k_slope, 1.15 * k_slope, 601)
-    res = [fit1(kk)[0] for kk in ks]
-    j = int(np.argmin(res))
-    lo, hi = ks[max(j - 1, 0)], ks[min(j + 1, len(ks) - 1)]
-    for _ in range(40):                      # golden-section refinement
-        m1, m2 = lo + 0.382 * (hi - lo), lo + 0.618 * (hi - lo)
-        if fit1(m1)[0] < fit1(m2)[0]:
-            hi = m2
-        else:
-            lo = m1
-    k = 0.5 * (lo + hi)
-    _, (ai, ar) = fit1(k)
+    k = fit_wavenumber(xs, A1, k_slope)
+    _, ai, ar = incident_reflected(xs, A1, k)
     L = 2 * math.pi / k
     # second harmonic: bound (2k) + free (k2) components, each incident and reflected
     Mb = np.column_stack([np.exp(-2j * k * xs), np.exp(-1j * k2 * xs), np.exp(2j * k * xs), np.exp(1j * k2 * xs)])
     (ab, af, abr, afr), *_ = np.linalg.lstsq(Mb, A2, rcond=None)
     Hi = 2 * abs(ai)
-    return {"x": xs, "H_gauges": Hs, "A2_gauges": np.abs(A2), "H": Hi, "H_err": Hi / H - 1, "H_mean_gauges": float(Hs.mean()),
+    return {"x": xs, "H_gauges": Hs, "A2_gauges": np.abs(A2), "H": Hi, "H_err": Hi / H - 1,
+            "H_mean_gauges": float(Hs.mean()),
             "reflection": float(abs(ar) / abs(ai)), "k": k, "k_slope": k_slope, "L": L,
             "L_theory": f.L, "L_err": float(L / f.L - 1), "a2_bound": float(abs(ab)), "a2_free": float(abs(af)),
             "a2_free_reflected": float(abs(afr)),
@@ -251,14 +263,6 @@ def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=None, T=No
     return res, ratio
 
 
-def energy_series(outdir):
-    g = read_gauges(outdir)
-    t = next(iter(g.values()))[0]
-    n = min(len(v[0]) for v in g.values())
-    E = np.mean([v[1][:n] ** 2 for v in g.values()], axis=0)
-    return t[:n], E, g
-
-
 def wave_energy(g, ta, tb):
     """Mean over gauges of the variance of eta over [ta, tb] (m^2): the wave energy per unit area / (rho g),
     without the mean-level change (a paddle that ends up displaced changes the still-water level)."""
@@ -284,9 +288,7 @@ def standing_pattern(g, T, depth, x_wall, ta, tb):
             xs.append(x)
             A1.append(harmonics(t[sel], eta[sel], omega)[1])
     xs, A1 = np.array(xs), np.array(A1)
-    sv = xs - x_wall
-    M = np.column_stack([np.exp(-1j * k * sv), np.exp(1j * k * sv)])
-    (ai, ar), *_ = np.linalg.lstsq(M, A1, rcond=None)
+    _, ai, ar = incident_reflected(xs - x_wall, A1, k)
     phi = float(np.angle(ar / ai))
     x_anti = x_wall - phi / (2 * k)
     return {"x_antinode": x_anti, "x_node": x_anti - math.pi / (2 * k), "reflection": float(abs(ar / ai)),
@@ -357,17 +359,9 @@ def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, pe
 
 
 # ------------------------------------------------------------------------------------------------- reports
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
 def plot_hl(rows, png):
     """|H error| and |L error| against wall time, one point per dp."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    _, (fig, ax) = plt_figure(figsize=(5.5, 4))
     w = [r["wall"] for r in rows]
     ax.plot(w, [100 * abs(r["H_err"]) for r in rows], "o-", label="|H error|")
     ax.plot(w, [100 * abs(r["L_err"]) for r in rows], "s-", label="|L error|")
@@ -380,15 +374,12 @@ def plot_hl(rows, png):
     ax.set_ylabel("error vs linear theory [%]")
     ax.set_title("piston flume: H and L against run time")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    save_png(fig, png)
 
 
 def plot_harmonic(res, png):
     """Second-harmonic amplitude per gauge along the flume, order 1 (bound and free waves beat) and order 2."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4))
+    _, (fig, ax) = plt_figure(figsize=(6, 4))
     for order, r in sorted(res.items()):
         ax.plot(r["x"], 1e3 * r["A2_gauges"], "o-", ms=3,
                 label=f"order {order}: free {1e3 * r['a2_free']:.2f} mm, bound {1e3 * r['a2_bound']:.2f} mm")
@@ -396,15 +387,12 @@ def plot_harmonic(res, png):
     ax.set_ylabel("|second harmonic| [mm]")
     ax.set_title("free second harmonic: Biesel (order 1) vs Madsen (order 2)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    save_png(fig, png)
 
 
 def plot_awas(res, png):
     """Surface at the wall gauge, with and without AWAS; the paddle stops at the dashed line."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 3.8))
+    _, (fig, ax) = plt_figure(figsize=(7, 3.8))
     for awas, r in sorted(res.items()):
         ax.plot(r["t_wall"], r["eta_wall"] / r["H"], lw=0.8,
                 label=f"AWAS {'on' if awas else 'off'} (energy after stop {r['E_tail']:.2e} m$^2$)")
@@ -413,9 +401,7 @@ def plot_awas(res, png):
     ax.set_ylabel("eta / H at the wall")
     ax.set_title("standing wave against a wall; generation stops at the dashed line")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    save_png(fig, png)
 
 
 if __name__ == "__main__":
