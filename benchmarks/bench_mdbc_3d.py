@@ -22,7 +22,7 @@ from lxml import etree
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from sphcli.runner import Run  # noqa: E402
+from sphcli.run.runner import Run  # noqa: E402
 from sphcli.validation.cases import prepare  # noqa: E402
 
 

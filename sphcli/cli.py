@@ -10,7 +10,7 @@ import sys
 
 import click
 
-from .errors import SimulationError, UserError
+from sphcli.errors import SimulationError, UserError
 
 # Each module defines one or more click commands in a list called COMMANDS.
 COMMAND_MODULES = [

@@ -11,7 +11,7 @@ import pytest
 from sphcli.analysis import averaging, depth, fields, waves
 from sphcli.errors import UserError
 from sphcli.measure import core
-from sphcli.partio import MkBlock, PartData
+from sphcli.io.partio import MkBlock, PartData
 
 H, T, HD = 0.02, 2.0, 0.5
 A = H / 2
@@ -123,7 +123,7 @@ def test_radiation_stress_and_mass_transport_linear():
 def test_vorticity_rigid_rotation():
     """omega = 2 Omega for v = Omega x (-(z - zc), 0, x - xc). Corrected gradient: exact (1e-10); plain kernel
     gradient: within 1 % in the interior (lattice sum of the gradient moment, measured 0.78 %)."""
-    from sphcli.measure.synthetic import lattice_2d
+    from synthetic_particles import lattice_2d
     d, _ = lattice_2d(lx=0.6, lz=0.4, dp=0.01, hydrostatic=False)
     om = 0.7
     vel = np.column_stack([-om * (d.pos[:, 2] - 0.2), np.zeros(d.n), om * (d.pos[:, 0] - 0.3)])

@@ -4,9 +4,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sphcli.bi4 import open_parts, read_bi4, read_head
+from sphcli.io.bi4 import open_parts, read_bi4, read_head
 from sphcli.errors import UserError
-from sphcli.partio import TYPE_FLUID, part_path, write_particles
+from sphcli.io.partio import TYPE_FLUID, part_path, write_particles
 
 DATA = Path(__file__).parent / "data" / "dualsphysics_dambreak2d"
 

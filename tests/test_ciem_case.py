@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 from sphcli.casedef import load_case_def, load_resolved_case
-from sphcli.gencase import gencase
+from sphcli.gencase.build import gencase
 from sphcli.measure.csvio import read_measure_csv
-from sphcli.motiondriver import build_motion_driver
-from sphcli.partio import read_particles
-from sphcli.runner import Run
+from sphcli.run.motion import build_motion_driver
+from sphcli.io.partio import read_particles
+from sphcli.run.runner import Run
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "ciem_flume"
 sys.path.insert(0, str(CASE))

@@ -11,8 +11,8 @@ from click.testing import CliRunner
 
 from sphcli.casedef import load_case_def, load_resolved_case
 from sphcli.errors import UserError
-from sphcli.gencase import gencase
-from sphcli.partio import TYPE_FIXED, TYPE_FLUID, read_particles
+from sphcli.gencase.build import gencase
+from sphcli.io.partio import TYPE_FIXED, TYPE_FLUID, read_particles
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "dambreak2d" / "CaseDambreak2D_Def.xml"

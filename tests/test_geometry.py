@@ -4,9 +4,10 @@ import pytest
 import trimesh
 
 from sphcli.errors import UserError
-from sphcli.geometry import Geometry, Lattice, Transform, fill_nodes, geometry_nodes, load_geometry, surface_nodes
-from sphcli.geometry.lattice import polyline_nodes, profile_region_nodes, lines_polyline, section_y, prism_geometry
-from sphcli.geometry.mesh import GeometryError, apply_transform
+from sphcli.gencase.lattice import Lattice, fill_nodes, geometry_nodes, surface_nodes
+from sphcli.gencase.mesh import Geometry, Transform, load_geometry
+from sphcli.gencase.lattice import polyline_nodes, profile_region_nodes, lines_polyline, section_y, prism_geometry
+from sphcli.gencase.mesh import GeometryError, apply_transform
 
 
 def _cube_stl(tmp_path, side=1.0, origin=(0, 0, 0), name="cube.stl"):

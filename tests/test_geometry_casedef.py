@@ -27,9 +27,9 @@ def mesh_handlers():
     """Register the drawfile* handlers for these tests only (the one-line PLUGIN_MODULES registration in
     sphcli/casedef/commands.py is left to the casedef owner, whose tests still list drawfilestl as unsupported)."""
     import importlib
-    from sphcli.casedef import commands
+    from sphcli.gencase import draw as commands
     saved_h, saved_ns = dict(commands.HANDLERS), set(commands.NOT_SUPPORTED)
-    import sphcli.casedef.draw_mesh as dm
+    import sphcli.gencase.draw_mesh as dm
     importlib.reload(dm)
     yield
     commands.HANDLERS.clear()

@@ -7,8 +7,8 @@ import pytest
 from solver.config import Choices, SolverConfig
 from solver.simulation import Simulation
 from sphcli.errors import NotSupportedError, UserError
-from sphcli.partio import TYPE_FLUID, list_parts, read_particles
-from sphcli.runner import Run
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
 
 DP = 0.02

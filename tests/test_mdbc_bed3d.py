@@ -13,7 +13,7 @@ import trimesh
 from click.testing import CliRunner
 
 from sphcli.cli import cli
-from sphcli.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
 from sphcli.validation.cases import CASES_DIR
 
 CASE = CASES_DIR / "mdbc_bed3d"

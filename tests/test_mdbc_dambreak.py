@@ -7,7 +7,7 @@ import time
 import numpy as np
 from lxml import etree
 
-from sphcli.runner import Run
+from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
 from sphcli.validation.dambreak import G, L, T_MAX, front_error, front_series, load_reference
 

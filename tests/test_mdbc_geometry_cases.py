@@ -8,8 +8,8 @@ import numpy as np
 from click.testing import CliRunner
 
 from sphcli.cli import cli
-from sphcli.partio import TYPE_FLUID, list_parts, read_particles
-from sphcli.runner import Run
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
 from sphcli.validation.cases import CASES_DIR, prepare
 
 

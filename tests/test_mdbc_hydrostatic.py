@@ -8,8 +8,8 @@ import time
 import numpy as np
 
 from sphcli.measure.core import measure_part
-from sphcli.partio import TYPE_FLUID, list_parts, read_particles
-from sphcli.runner import Run
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
 
 DP = 0.04

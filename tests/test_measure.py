@@ -13,8 +13,8 @@ from sphcli.measure import core
 from sphcli.measure.csvio import read_measure_csv, write_measure_csv
 from sphcli.measure.kernel import interpolate
 from sphcli.measure.points import columns, parse_points_text, read_points_file
-from sphcli.measure.synthetic import G, lattice_2d
-from sphcli.partio import part_path, write_particles
+from synthetic_particles import G, lattice_2d
+from sphcli.io.partio import part_path, write_particles
 
 DATA = Path(__file__).parent / "data" / "dualsphysics_dambreak2d"
 PARTS = (0, 30, 50)

@@ -8,7 +8,7 @@ import pytest
 
 from sphcli.errors import CaseError, NotSupportedError
 from sphcli.measure.inrun import InRunGauges
-from sphcli.measure.synthetic import lattice_2d
+from synthetic_particles import lattice_2d
 
 XML = """<gauges>
   <default><computedt value="0.1"/><output value="true"/><outputdt value="0"/></default>

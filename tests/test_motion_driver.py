@@ -1,4 +1,4 @@
-"""sphcli.motiondriver: moving_obj and motion(t) from a resolved case, checks before any step, runs with motion,
+"""sphcli.run.motion: moving_obj and motion(t) from a resolved case, checks before any step, runs with motion,
 AWAS state across --resume. Tiny 2D tanks (a few hundred particles at dp 0.05): each run takes seconds."""
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ import pytest
 
 from sphcli.casedef import load_case_def, load_resolved_case
 from sphcli.errors import CaseError
-from sphcli.gencase import gencase
-from sphcli.motiondriver import build_motion_driver, surface_elevation
-from sphcli.partio import list_parts, read_particles
-from sphcli.runner import Run
+from sphcli.gencase.build import gencase
+from sphcli.run.motion import build_motion_driver, surface_elevation
+from sphcli.io.partio import list_parts, read_particles
+from sphcli.run.runner import Run
 
 TANK = """<?xml version="1.0" encoding="UTF-8" ?>
 <case>

@@ -5,9 +5,10 @@ import pytest
 import trimesh
 
 from sphcli.errors import UserError
-from sphcli.geometry import Geometry, Lattice
-from sphcli.geometry.lattice import profile_region_nodes
-from sphcli.normals import (box_normals, check_normals, ghost_vectors, mesh_normals, particle_normals,
+from sphcli.gencase.lattice import Lattice
+from sphcli.gencase.mesh import Geometry
+from sphcli.gencase.lattice import profile_region_nodes
+from sphcli.gencase.normals import (box_normals, check_normals, ghost_vectors, mesh_normals, particle_normals,
                             polygon_normals, profile_solid, validate_normals)
 
 
@@ -137,6 +138,6 @@ def test_validation_reports_and_writes_vtk(tmp_path):
         validate_normals(pb, n, bd, pf, vtk_path=out)
     nbad = int((code != 0).sum())
     assert f"{nbad} of {len(pb)}" in str(e.value) and str(out) in str(e.value)
-    from sphcli.geometry import load_geometry  # noqa: F401  (the VTK reader is for meshes; check the text)
+    from sphcli.gencase.mesh import load_geometry  # noqa: F401  (the VTK reader is for meshes; check the text)
     txt = out.read_text().splitlines()
     assert txt[3] == "DATASET POLYDATA" and txt[4] == f"POINTS {nbad} double"

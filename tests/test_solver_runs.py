@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from solver.neighbours import compute_cells
-from sphcli.partio import list_parts, read_particles
-from sphcli.runner import Run
+from sphcli.io.partio import list_parts, read_particles
+from sphcli.run.runner import Run
 from sphcli.validation import dambreak, hydrostatic
 
 

@@ -1,10 +1,10 @@
-"""XML parsing of <wavepaddles> and <motion> (sphcli.wavepaddles)."""
+"""XML parsing of <wavepaddles> and <motion> (sphcli.casedef.wavepaddles)."""
 import numpy as np
 import pytest
 from lxml import etree
 
 from sphcli.errors import CaseError, NotSupportedError
-from sphcli.wavepaddles import (check_paddles_move, describe, parse_motion, parse_piston, parse_wavepaddles)
+from sphcli.casedef.wavepaddles import (check_paddles_move, describe, parse_motion, parse_piston, parse_wavepaddles)
 
 CIEM = """<execution>
   <special>

@@ -32,7 +32,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 from solver.waves import theory  # noqa: E402
 from sphcli.analysis.io import read_table  # noqa: E402
-from sphcli.fileutil import atomic_write_text  # noqa: E402
+from sphcli.io.atomic import atomic_write_text  # noqa: E402
 from sphcli.measure.csvio import read_measure_csv  # noqa: E402
 from sphcli.validation.waves import fit_wavenumber, harmonics, incident_reflected  # noqa: E402
 
@@ -73,7 +73,7 @@ def particle_mass_transport(outdir, x_wh, trough, t0, T, xs=np.arange(40.0, 64.0
     import h5py
 
     from sphcli.analysis.depth import layer_fluxes
-    from sphcli.partio import TYPE_FLUID, list_parts, read_particles
+    from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
     parts = list_parts(outdir)
     z_split = np.interp(xs, x_wh, trough)
     times = []

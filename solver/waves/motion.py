@@ -12,7 +12,7 @@ Segment kinds (local time s = t - segment start, s in [0, duration]):
 * ``mvrectace``: constant acceleration a from velocity v0: d = v0 s + a s^2/2, u = v0 + a s.
 * ``mvrectsinu``: per axis d = A (sin(2 pi f s + p) - sin p), u = 2 pi f A cos(2 pi f s + p). The object starts
   where it was drawn (d = 0 at s = 0) and oscillates about d = -A sin p. Phases here in radians (the XML's
-  ``anglesunits``, degrees by default, is converted by :mod:`sphcli.wavepaddles`).
+  ``anglesunits``, degrees by default, is converted by :mod:`sphcli.casedef.wavepaddles`).
 * ``mvfile``: displacement from a time series (t_i, d_i) relative to the drawn position, times relative to the
   segment start, linear interpolation (velocity = slope of the active interval), held at the first value before
   t_0 and at the last after t_n. Times must increase strictly.

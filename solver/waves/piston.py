@@ -18,7 +18,7 @@ Displacement of the paddle from its rest position, along ``direction`` (DualSPHy
 * G = gainstroke multiplies the whole signal (both harmonics): it compensates for generation losses, so the
   paddle makes the motion of a wave of height G*H to first order. (DualSPHysics documents gainstroke only as a gain
   on the stroke; applying it to the second-order term too is our choice.)
-* phi = phase [rad] (DualSPHysics's XML gives it in units of pi; :mod:`sphcli.wavepaddles` converts).
+* phi = phase [rad] (DualSPHysics's XML gives it in units of pi; :mod:`sphcli.casedef.wavepaddles` converts).
 * r(t) = ramp: half-cosine r = (1 - cos(pi tau / Tr)) / 2 for 0 <= tau < Tr = ramp * T, 1 after. It is C1 (r' = 0 at
   both ends), so the paddle velocity is continuous and the acceleration bounded during the ramp (a linear ramp
   would give an acceleration jump). Velocity and acceleration include the ramp's derivatives.

@@ -4,14 +4,14 @@ Phase average, the paper's Eq. (6):   <u>(t) = (1/N) sum_{n=1..N} u[t + (n-1) T]
 taken after a warm-up t0 (the paper drops the first 60 s of 200 s, N = 23 periods of 6 s). The series is linearly
 interpolated at t0 + phase + (n-1) T, so part times need not be uniform.
 Time average: the mean over N whole periods [t0, t0 + N T] (trapezoid on a uniform resampling), the same for w.
-Fluctuations u' = u - <u> (phase average repeated each period) feed the spectra (:mod:`sphcli.analysis.spectra`).
+Fluctuations u' = u - <u> (phase average repeated each period) feed the spectra (:mod:`sphcli.analysis.fields`).
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import trapezoid
 
-from ..errors import UserError
+from sphcli.errors import UserError
 
 
 def _whole_periods(t, T, t0, nwaves):

@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import UserError
-from .averaging import _whole_periods
+from sphcli.errors import UserError
+from sphcli.analysis.averaging import _whole_periods
 
 G = 9.81
 

@@ -20,8 +20,8 @@ import numba as nb
 import numpy as np
 from scipy import signal
 
-from ..errors import UserError
-from ..measure.kernel import CellList, kernel_constant
+from sphcli.errors import UserError
+from sphcli.measure.kernel import CellList, kernel_constant
 
 
 @nb.njit(cache=True)

@@ -5,9 +5,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import UserError
-from ..fileutil import atomic_path, atomic_write_text
-from ..measure.csvio import fmt, read_measure_csv
+from sphcli.errors import UserError
+from sphcli.io.atomic import atomic_path, atomic_write_text
+from sphcli.measure.csvio import fmt, read_measure_csv
 
 
 def write_table(path, names, cols, sep=";", precision=7):

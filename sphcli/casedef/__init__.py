@@ -2,10 +2,20 @@
 
 Public API: :func:`load_case_def` -> :class:`CaseDef` (parse, validate, draw), :func:`load_resolved_case` ->
 :class:`ResolvedCase` (read gencase's output). Modules: ``constantsdef`` (constants and GenCase's computed ones),
-``geometry`` (definition, lattice), ``commands`` (mainlist handler registry: drawbox, fillbox, setmk*...),
-``parameters`` (execution parameters, simulation domain), ``expr`` (safe ``#expr`` arithmetic).
+``geometry`` (definition, lattice), ``wavepaddles`` (motion and wave paddles), ``parameters`` (execution
+parameters, simulation domain), ``expr`` (safe ``#expr`` arithmetic). The mainlist handlers are
+:mod:`sphcli.gencase.draw`.
 """
-from .model import CaseDef, load_case_def
-from .resolved import ResolvedCase, load_resolved_case
-
 __all__ = ["CaseDef", "ResolvedCase", "load_case_def", "load_resolved_case"]
+
+
+def __getattr__(name):
+    # lazy: the case model draws through sphcli.gencase.draw, which reads XML through sphcli.casedef.xmlutil, so an
+    # eager import here would be circular for whoever imports the drawing code first
+    if name in ("CaseDef", "load_case_def"):
+        from sphcli.casedef import model
+        return getattr(model, name)
+    if name in ("ResolvedCase", "load_resolved_case"):
+        from sphcli.casedef import resolved
+        return getattr(resolved, name)
+    raise AttributeError(f"module 'sphcli.casedef' has no attribute {name!r}")

@@ -19,8 +19,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..errors import NotSupportedError
-from .xmlutil import Ctx, children
+from sphcli.errors import NotSupportedError
+from sphcli.casedef.xmlutil import Ctx, children
 
 KNOWN = {"lattice", "gravity", "rhop0", "rhopgradient", "hswl", "gamma", "speedsystem", "coefsound", "speedsound",
          "coefh", "hdp", "cflnumber", "h", "b", "massbound", "massfluid", "eps"}

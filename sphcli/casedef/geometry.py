@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .xmlutil import Ctx
+from sphcli.casedef.xmlutil import Ctx
 
 EPS = 1e-6          # tolerance in lattice units: a node within 1e-6 dp of a shape's limit is inside it
 

@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from ..errors import NotSupportedError
-from .commands import DrawState, MkConfig, run_mainlist
-from .constantsdef import ConstantsDef, parse_constantsdef
-from .expr import ExprError, evaluate
-from .geometry import Definition, Lattice, parse_definition
-from .parameters import DomainSpec, parse_parameters
-from .xmlutil import Ctx, children, parse_xml
+from sphcli.errors import NotSupportedError
+from sphcli.gencase.draw import DrawState, MkConfig, run_mainlist
+from sphcli.casedef.constantsdef import ConstantsDef, parse_constantsdef
+from sphcli.casedef.expr import ExprError, evaluate
+from sphcli.casedef.geometry import Definition, Lattice, parse_definition
+from sphcli.casedef.parameters import DomainSpec, parse_parameters
+from sphcli.casedef.xmlutil import Ctx, children, parse_xml
 
 CASEDEF_CHILDREN = {"predefinition", "constantsdef", "mkconfig", "geometry", "motion", "normals", "initials",
                     "floatings", "properties"}

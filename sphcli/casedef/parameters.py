@@ -16,7 +16,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from .xmlutil import Ctx, children, nearest
+from sphcli.casedef.xmlutil import Ctx, children, nearest
 
 INT, FLOAT, STR, BOOL = "int", "float", "str", "bool"
 

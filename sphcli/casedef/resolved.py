@@ -3,7 +3,7 @@
 ``ResolvedCase`` fields: ``name``, ``xml_path``, ``particles_path`` (the .h5), ``constants`` (dp, h, b, cs0, rhop0,
 gamma, gravity (3-tuple), cflnumber, massbound, massfluid, data2d (bool), data2dposy, coefh, hswl), ``parameters``
 (key -> typed value, defaults applied), ``domain`` ((posmin xyz), (posmax xyz)), ``counts`` and ``mkblocks`` (as
-:mod:`sphcli.partio`), ``root`` (the lxml root, for ``<special>``, ``<motion>``...).
+:mod:`sphcli.io.partio`), ``root`` (the lxml root, for ``<special>``, ``<motion>``...).
 
 It also reads a processed case XML written by DualSPHysics's GenCase (``cs0`` then follows from B, gamma and rhop0,
 and the domain from the particles when ``<execution><domain>`` is absent).
@@ -14,10 +14,10 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import UserError
-from ..partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, MkBlock
-from .parameters import parse_parameters
-from .xmlutil import Ctx, children, parse_xml
+from sphcli.errors import UserError
+from sphcli.io.partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, MkBlock
+from sphcli.casedef.parameters import parse_parameters
+from sphcli.casedef.xmlutil import Ctx, children, parse_xml
 
 _BLOCK_TYPES = {"fixed": TYPE_FIXED, "moving": TYPE_MOVING, "floating": TYPE_FLOATING, "fluid": TYPE_FLUID}
 
@@ -116,7 +116,7 @@ def load_resolved_case(outdir_or_xml) -> ResolvedCase:
     if dom is not None and dom.find("posmin") is not None and dom.find("posmax") is not None:
         domain = (ctx.point(dom.find("posmin")), ctx.point(dom.find("posmax")))
     else:
-        from ..partio import read_particles
+        from sphcli.io.partio import read_particles
         pos = read_particles(h5).pos
         domain = dspec.resolve(tuple(map(float, pos.min(0))), tuple(map(float, pos.max(0))))
     name = xml_path.name[:-4]

@@ -11,8 +11,8 @@ from pathlib import Path
 
 from lxml import etree
 
-from ..errors import CaseError, UserError
-from .expr import ExprError, evaluate
+from sphcli.errors import CaseError, UserError
+from sphcli.casedef.expr import ExprError, evaluate
 
 
 def parse_xml(path) -> etree._ElementTree:

@@ -10,10 +10,10 @@ from pathlib import Path
 import click
 import numpy as np
 
-from ..analysis import averaging, depth, fields, waves
-from ..analysis.io import group_by_x, plt_figure, read_table, save_png, vel_columns, write_table
-from ..errors import UserError
-from ..measure.csvio import read_measure_csv
+from sphcli.analysis import averaging, depth, fields, waves
+from sphcli.analysis.io import group_by_x, plt_figure, read_table, save_png, vel_columns, write_table
+from sphcli.errors import UserError
+from sphcli.measure.csvio import read_measure_csv
 
 
 def _avg_opts(f):
@@ -301,9 +301,9 @@ def filter_cmd(csv, fcut, prefix):
 @click.option("--png", is_flag=True, help="Also a PNG scatter coloured by vorticity.")
 def vorticity(outdir, first, last, correct, savevtk, png):
     """Vorticity omega = dw/dx - du/dz (Eq. 7) of the fluid particles by the kernel gradient, to VTK."""
-    from ..bi4 import open_parts
-    from ..measure.core import TYPE_SETS, select
-    from ..measure.vtkout import write_vtk_points
+    from sphcli.io.bi4 import open_parts
+    from sphcli.measure.core import TYPE_SETS, select
+    from sphcli.io.vtk_parts import write_vtk_points
     pref = savevtk if savevtk is not None else (outdir if outdir.is_dir() else outdir.parent) / "particles" / \
         "Vorticity"
     n = 0

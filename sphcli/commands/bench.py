@@ -14,7 +14,7 @@ import click
 @click.option("--quick", is_flag=True, help="dp 0.01 only, 2 threads, Verlet and symplectic, DDT 0 vs 2")
 def bench_cmd(dps, threads_list, nsteps, repeats, quick):
     """Particle-steps/s, interactions/s, bytes per particle, compile time (median of repeats)."""
-    from ..bench import compile_times, run_config
+    from sphcli.run.bench import compile_times, run_config
     rows = []
     with tempfile.TemporaryDirectory() as work:
         configs = []

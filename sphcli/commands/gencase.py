@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import click
 
-from ..casedef import load_case_def
-from ..gencase import gencase
-from ..partio import TYPE_FLUID, TYPE_NAMES
+from sphcli.casedef import load_case_def
+from sphcli.gencase.build import gencase
+from sphcli.io.partio import TYPE_FLUID, TYPE_NAMES
 
 
 def _xyz(p) -> str:
@@ -30,7 +30,7 @@ def gencase_cmd(case_xml: str, outdir: str):
          f"dp = {c['dp']:g} m")
     echo(f"Particles: {res.counts['casenp']}  (fixed {res.counts['casenfixed']}, moving "
          f"{res.counts['casenmoving']}, floating {res.counts['casenfloat']}, fluid {res.counts['casenfluid']})")
-    from ..shapes import shape_report
+    from sphcli.gencase.shapes import shape_report
     echo("Shapes (mainlist order; kept = particles still owned after later commands):")
     for line in shape_report(case, fc):
         echo(line)
@@ -57,9 +57,9 @@ def gencase_cmd(case_xml: str, outdir: str):
 def _echo_wave_facts(outdir, echo):
     """Wave paddles: the theory facts (k, L, celerity, stroke, Ursell, Miche/Madsen warnings), as ``sph run``
     prints them, so a wave the paddle cannot make shows before the run."""
-    from ..casedef import load_resolved_case
-    from ..casedef.xmlutil import Ctx
-    from ..wavepaddles import describe, parse_wavepaddles
+    from sphcli.casedef import load_resolved_case
+    from sphcli.casedef.xmlutil import Ctx
+    from sphcli.casedef.wavepaddles import describe, parse_wavepaddles
     case = load_resolved_case(outdir)
     gabs = float(sum(v * v for v in case.constants["gravity"]) ** 0.5) or 9.81
     paddles = parse_wavepaddles(case.root.find("execution"), file=str(case.xml_path),

@@ -6,11 +6,11 @@ from pathlib import Path
 import click
 import numpy as np
 
-from ..bi4 import open_parts
-from ..errors import UserError
-from ..measure import core
-from ..measure.csvio import read_measure_csv, sep_of, write_measure_csv
-from ..measure.points import all_points, columns, parse_point_option, read_points_file
+from sphcli.io.bi4 import open_parts
+from sphcli.errors import UserError
+from sphcli.measure import core
+from sphcli.measure.csvio import read_measure_csv, sep_of, write_measure_csv
+from sphcli.measure.points import all_points, columns, parse_point_option, read_points_file
 
 
 def _range_opts(f):
@@ -219,7 +219,7 @@ def gauge_cmd(outdir, xs, ys, zmins, zmaxs, gauge_file, dz, coefmass, onlytype, 
 @click.option("--novtk", is_flag=True, help="Only the PNG snapshots.")
 def partvtk_cmd(outdir, vars_, onlytype, onlymk, first, last, savevtk, png, color, novtk):
     """Write part files as VTK (legacy binary unstructured grid of vertices) for ParaView, and PNG snapshots."""
-    from ..measure.vtkout import PVARS, part_fields, write_png, write_vtk_points
+    from sphcli.io.vtk_parts import PVARS, part_fields, write_png, write_vtk_points
     import re
     vlist = [v.lower() for v in re.split(r"[,\s]+", vars_.strip()) if v]
     for v in vlist:

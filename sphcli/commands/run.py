@@ -1,9 +1,9 @@
-"""``sph run OUTDIR``: run the solver on a gencase output folder (see :mod:`sphcli.runner`)."""
+"""``sph run OUTDIR``: run the solver on a gencase output folder (see :mod:`sphcli.run.runner`)."""
 from __future__ import annotations
 
 import click
 
-from ..runner import Run
+from sphcli.run.runner import Run
 
 
 @click.command("run")

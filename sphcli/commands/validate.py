@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from ..fileutil import atomic_path
+from sphcli.io.atomic import atomic_path
 
 
 def _write_csv(rows, path: Path, keys):
@@ -38,7 +38,7 @@ def validate_cmd():
 @click.option("--symplectic", is_flag=True, help="StepAlgorithm 2 instead of the case's Verlet")
 def dambreak_cmd(dps, outdir, threads, symplectic):
     """2D dam-break front against Martin & Moyce (1952) and Koshizuka & Oka (1996), 0.4 <= T <= 2.5."""
-    from ..validation import dambreak
+    from sphcli.validation import dambreak
     out = Path(outdir)
     rows = []
     for dp in dps or (0.04, 0.02, 0.01):
@@ -68,7 +68,7 @@ def dambreak_cmd(dps, outdir, threads, symplectic):
 @click.option("--threads", type=int)
 def hydrostatic_cmd(dps, outdir, threads):
     """Still water in a tank for 2 s: pressure profile, spurious speed, exclusions."""
-    from ..validation import hydrostatic
+    from sphcli.validation import hydrostatic
     out = Path(outdir)
     rows = []
     for dp in dps or (0.04, 0.02):
@@ -91,7 +91,7 @@ def hydrostatic_cmd(dps, outdir, threads):
 @click.option("--threads", type=int)
 def stiff_cmd(dp, outdir, threads):
     """coefsound 10/80, CFL 0.05/0.4, a 10 m dam break, DtMin above the stable step."""
-    from ..validation import stiff
+    from sphcli.validation import stiff
     out = Path(outdir)
     rows = [stiff.run_case(name, out / "runs", dp=dp, threads=threads) for name in stiff.CASES]
     cols = [("case", "case", 16, str), ("dp", "dp", 5, "{:g}".format), ("steps", "steps", 6, str),
@@ -115,7 +115,7 @@ def stiff_cmd(dp, outdir, threads):
               help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; awas: wall + AWAS")
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
-    from ..validation import waves
+    from sphcli.validation import waves
     out = Path(outdir)
     work = out / "runs"
 

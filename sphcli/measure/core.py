@@ -23,9 +23,9 @@ import sys
 
 import numpy as np
 
-from ..errors import UserError
-from ..partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, PartData
-from .kernel import CellList, interpolate, kernel_sums
+from sphcli.errors import UserError
+from sphcli.io.partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, PartData
+from sphcli.measure.kernel import CellList, interpolate, kernel_sums
 
 TYPE_SETS = {"all": {0, 1, 2, 3}, "bound": {0, 1, 2}, "fixed": {TYPE_FIXED}, "moving": {TYPE_MOVING},
              "floating": {TYPE_FLOATING}, "fluid": {TYPE_FLUID}}

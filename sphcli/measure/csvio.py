@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import UserError
-from ..fileutil import atomic_write_text
+from sphcli.errors import UserError
+from sphcli.io.atomic import atomic_write_text
 
 SEPS = {"semicolon": ";", "comma": ",", ";": ";", ",": ","}
 

@@ -42,10 +42,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import CaseError, NotSupportedError
-from ..fileutil import atomic_write_text
-from .csvio import fmt
-from .kernel import CellList, kernel_sums
+from sphcli.errors import CaseError, NotSupportedError
+from sphcli.io.atomic import atomic_write_text
+from sphcli.measure.csvio import fmt
+from sphcli.measure.kernel import CellList, kernel_sums
 
 _EPS = 1e-9
 

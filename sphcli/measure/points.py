@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import UserError
+from sphcli.errors import UserError
 
 KEYWORDS = ("POINTS", "POINTSLIST", "POINTSENDLIST")
 

@@ -8,9 +8,9 @@ from pathlib import Path
 
 from lxml import etree
 
-from ..casedef import load_case_def
-from ..errors import UserError
-from ..gencase import gencase
+from sphcli.casedef import load_case_def
+from sphcli.errors import UserError
+from sphcli.gencase.build import gencase
 
 GEOMETRY_SUFFIXES = {".stl", ".ply", ".obj", ".off", ".vtk", ".vtp", ".vtu", ".csv"}
 CASES_DIR = Path(__file__).resolve().parents[2] / "cases"

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..partio import TYPE_FLUID, list_parts, read_particles
-from ..runner import Run
-from .cases import prepare
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
+from sphcli.validation.cases import prepare
 
 G = 9.81
 L = 1.0          # column width [m]

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..measure.core import measure_part
-from ..partio import TYPE_FLUID, list_parts, read_particles
-from ..runner import Run
-from .cases import prepare
+from sphcli.measure.core import measure_part
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
+from sphcli.validation.cases import prepare
 
 G = 9.81
 H = 1.0

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import SimulationError
-from ..partio import TYPE_FLUID, list_parts, read_particles
-from ..runner import Run
-from .cases import prepare
+from sphcli.errors import SimulationError
+from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
+from sphcli.validation.cases import prepare
 
 
 def _scale_geometry(factor: float):

@@ -28,9 +28,9 @@ from lxml import etree
 
 from solver.waves import theory
 
-from ..analysis.io import plt_figure, save_png
-from ..runner import Run
-from .cases import prepare
+from sphcli.analysis.io import plt_figure, save_png
+from sphcli.run.runner import Run
+from sphcli.validation.cases import prepare
 
 TEMPLATE = "piston_flume"
 DEPTH = 0.5          # template still-water depth [m]

@@ -1,6 +1,6 @@
 """One-off converter (run by hand, never at test time): DualSPHysics's Part_0000.bi4 of its 2D dam break -> .npz.
 
-Uses sphcli.bi4 (the project's JBinaryData reader) and keeps only what tests/test_gencase.py compares against:
+Uses sphcli.io.bi4 (the project's JBinaryData reader) and keeps only what tests/test_gencase.py compares against:
 ids, positions, densities, the case counts and constants. See PROVENANCE.md next to this file.
 
     python tests/data/casedef/make_dsph_dambreak2d_npz.py /work/shared/data/dualsphysics_dambreak2d/Part_0000.bi4
@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphcli.bi4 import read_bi4
+from sphcli.io.bi4 import read_bi4
 
 
 def main(src, dst):

@@ -1,4 +1,4 @@
-"""Read DualSPHysics part files (``Part_XXXX.bi4`` with ``Part_Head.ibi4``) into :class:`sphcli.partio.PartData`.
+"""Read DualSPHysics part files (``Part_XXXX.bi4`` with ``Part_Head.ibi4``) into :class:`sphcli.io.partio.PartData`.
 
 The container is DualSPHysics's "JBinaryData" format (little-endian), written here from its description in the
 project's conventions notes, not from DualSPHysics code:
@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .partio import (TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, MkBlock, PartData, list_parts,
+from sphcli.errors import UserError
+from sphcli.io.partio import (TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, MkBlock, PartData, list_parts,
                      read_particles)
 
 _SCALAR = {2: ("<i4", 4), 3: ("<i1", 1), 4: ("<u1", 1), 5: ("<i2", 2), 6: ("<u2", 2), 7: ("<i4", 4), 8: ("<u4", 4),

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from solver.config import BOUNDARY, DDT, KERNELS, STEP, VISCO, Choices, SolverConfig
 
-from .errors import NotSupportedError, UserError
+from sphcli.errors import NotSupportedError, UserError
 
 # parameters whose non-default value asks for a feature the solver does not have yet
 _UNSUPPORTED = {

@@ -34,7 +34,7 @@ def count_interactions(sim) -> int:
 def measure(dp: float, step: str, threads: int, ddt: int, nsteps: int, repeats: int, workdir: str) -> dict:
     """Runs inside the subprocess."""
     from solver.simulation import set_threads
-    from sphcli.runner import Run
+    from sphcli.run.runner import Run
     from sphcli.validation.cases import prepare
 
     def no_gauges(root):
@@ -87,7 +87,7 @@ def run_config(dp, step, threads, ddt=2, nsteps=100, repeats=3, cache_dir=None, 
     if cache_dir:
         env["NUMBA_CACHE_DIR"] = str(cache_dir)
     env["NUMBA_NUM_THREADS"] = str(max(threads, 1))
-    code = ("import json,sys; from sphcli.bench import measure; "
+    code = ("import json,sys; from sphcli.run.bench import measure; "
             f"print('RESULT'+json.dumps(measure({dp!r},{step!r},{threads},{ddt},{nsteps},{repeats},{str(workdir)!r})))")
     t0 = time.perf_counter()
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)

@@ -2,7 +2,7 @@
 
 :func:`owners` maps every drawn node of a :class:`~sphcli.casedef.CaseDef` to the index of the paint (an entry of
 ``case.draw_shapes``, one per draw command) that put its final mk there; :func:`shape_report` gives the per-command
-lines ``sph gencase`` prints. The mDBC normals (:mod:`sphcli.gencase_normals`) use the owners to pick, for each
+lines ``sph gencase`` prints. The mDBC normals (:mod:`sphcli.gencase.case_normals`) use the owners to pick, for each
 boundary particle, the geometry it belongs to.
 """
 from __future__ import annotations

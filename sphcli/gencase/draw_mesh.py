@@ -12,7 +12,7 @@
     <drawfilevtk file="beach.vtk"><polyselec>triangles | lines</polyselec></drawfilevtk>
 
 Transform order: scale, rotate x then y then z, move, whatever the order of the children (see
-:mod:`sphcli.geometry.mesh`). What is drawn (:func:`sphcli.geometry.lattice.geometry_nodes`):
+:mod:`sphcli.gencase.mesh`). What is drawn (:func:`sphcli.gencase.lattice.geometry_nodes`):
 
 * ``autofill="true"`` -- fill the mesh; an open mesh is an error that names a boundary edge's coordinates.
 * otherwise ``setdrawmode`` decides: ``full``/``solid`` (the default) fill a closed mesh and draw an open one as its
@@ -31,10 +31,10 @@ from __future__ import annotations
 import warnings
 from pathlib import Path
 
-from ..errors import NotSupportedError
-from ..geometry.lattice import Lattice as GeoLattice, geometry_nodes
-from ..geometry.mesh import GeometryError, Transform, apply_transform, load_geometry
-from .commands import register
+from sphcli.errors import NotSupportedError
+from sphcli.gencase.lattice import Lattice as GeoLattice, geometry_nodes
+from sphcli.gencase.mesh import GeometryError, Transform, apply_transform, load_geometry
+from sphcli.gencase.draw import register
 
 CHILDREN = {"drawscale", "drawrotate", "drawmove", "drawcenter", "depth", "polyselec", "layers"}
 POLYSELEC = {"points", "lines", "triangles", "quads", "otherpolys", "polygons"}

@@ -30,7 +30,7 @@ Our choices where DualSPHysics's behaviour is not spelled out (documented so a u
 Adding a command (e.g. ``drawfilestl``) from another module::
 
     # sphcli/casedef/cmd_stl.py
-    from sphcli.casedef.commands import register
+    from sphcli.gencase.draw import register
 
     @register("drawfilestl")
     def drawfilestl(elem, state):            # state: DrawState
@@ -48,9 +48,9 @@ from typing import Callable
 
 import numpy as np
 
-from ..errors import NotSupportedError
-from .geometry import Canvas, Lattice
-from .xmlutil import Ctx, children, nearest
+from sphcli.errors import NotSupportedError
+from sphcli.casedef.geometry import Canvas, Lattice
+from sphcli.casedef.xmlutil import Ctx, children, nearest
 
 Handler = Callable[[object, "DrawState"], None]
 HANDLERS: dict[str, Handler] = {}
@@ -65,7 +65,7 @@ NOT_SUPPORTED = {
     "setactive", "setnormalinvert", "setnormaltrace", "setfrdrawmode", "resetdraw", "shapeout", "runlist",
     "redrawnear", "setdrawnear",
 }
-PLUGIN_MODULES: list[str] = ["sphcli.casedef.draw_mesh"]     # drawfilestl / drawfileply / drawfilevtk
+PLUGIN_MODULES: list[str] = ["sphcli.gencase.draw_mesh"]     # drawfilestl / drawfileply / drawfilevtk
 
 FACES = {"bottom": (2, 0), "top": (2, 1), "left": (0, 0), "right": (0, 1), "front": (1, 0), "back": (1, 1)}
 DRAWMODES = ("full", "solid", "face", "wire")

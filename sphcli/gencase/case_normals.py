@@ -1,6 +1,6 @@
 """mDBC normals at gencase: per boundary particle a unit ``normal`` (into the fluid) and ``bdist`` (distance to the
 boundary interface), stored as extra datasets of the initial particle file when the case asks for mDBC
-(``Boundary = 2``). The geometry and the distance rules are :mod:`sphcli.normals`'s; this module picks, for each
+(``Boundary = 2``). The geometry and the distance rules are :mod:`sphcli.gencase.normals`'s; this module picks, for each
 boundary particle, the shape it belongs to and the interface of that shape.
 
 Sources, in order:
@@ -21,9 +21,9 @@ Sources, in order:
     polyline: the solid below it); the interface is dp/2 beyond the outermost drawn layer (a filled mesh: its
     surface, the filled nodes reaching dp/2 inside it).
   - anything else (e.g. nodes painted by ``fillbox`` with a boundary mk), and particles a shape's rule leaves with
-    no positive distance (a layer node beyond the end of an open polyline): :func:`sphcli.normals.particle_normals`.
+    no positive distance (a layer node beyond the end of an open polyline): :func:`sphcli.gencase.normals.particle_normals`.
 
-:func:`validate` runs :func:`sphcli.normals.validate_normals` with the fluid-side check limited to particles that
+:func:`validate` runs :func:`sphcli.gencase.normals.validate_normals` with the fluid-side check limited to particles that
 have fluid within the kernel support (2h): a wall far from the water may point anywhere but into the solid.
 """
 from __future__ import annotations
@@ -33,9 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import NotSupportedError, UserError
-from . import normals as N
-from .shapes import owners
+from sphcli.errors import NotSupportedError, UserError
+from sphcli.gencase import normals as N
+from sphcli.gencase.shapes import owners
 
 FACE_SIDES = {"bottom": (2, 0), "top": (2, 1), "left": (0, 0), "right": (0, 1), "front": (1, 0), "back": (1, 1)}
 
@@ -126,7 +126,7 @@ def _mesh_offset(sh):
 
 def _mesh_2d_solid(geom, y2d):
     from shapely.ops import unary_union
-    from .geometry.lattice import Polyline2D, lines_polyline, section_y
+    from sphcli.gencase.lattice import Polyline2D, lines_polyline, section_y
     parts = []
     if len(geom.faces):
         sec = section_y(geom, y2d)
@@ -165,7 +165,7 @@ def _mesh_normals(pb, geom, dp, twod, y2d, offset, fluid_side="outside"):
 # -------------------------------------------------------------------------------------------------- entry points
 
 def _from_normals_block(case, el, pb, dp, twod, y2d):
-    from .geometry.mesh import GeometryError, load_geometry
+    from sphcli.gencase.mesh import GeometryError, load_geometry
     ctx = case.ctx
     geo = el.find("norgeometry")
     src = geo if geo is not None else el

@@ -2,7 +2,7 @@
 
 Files in ``OUTDIR/data`` (each written to a temporary name and renamed, so a killed run never leaves a partial one):
 
-* ``Part_NNNN.h5``   the particles every TimeOut (idp, float64 pos, vel, rhop; see :mod:`sphcli.partio`)
+* ``Part_NNNN.h5``   the particles every TimeOut (idp, float64 pos, vel, rhop; see :mod:`sphcli.io.partio`)
 * ``Restart_NNNN.h5`` the full integrator state at that part (Verlet's previous step, dt...), so ``--resume``
   continues exactly; only the last two are kept
 * ``PartOut_NNNN.csv`` particles excluded during the interval that ends at part NNNN: time, id, state, reason
@@ -21,11 +21,11 @@ import numpy as np
 from solver.simulation import Simulation, UnstableRun, set_threads
 from solver.integrators import REASONS
 
-from .casedef import load_resolved_case
-from .errors import SimulationError, UserError
-from .fileutil import atomic_path, atomic_write_text
-from .partio import TYPE_FLUID, PartData, list_parts, part_path, read_particles, write_particles
-from .runconfig import solver_config
+from sphcli.casedef import load_resolved_case
+from sphcli.errors import SimulationError, UserError
+from sphcli.io.atomic import atomic_path, atomic_write_text
+from sphcli.io.partio import TYPE_FLUID, PartData, list_parts, part_path, read_particles, write_particles
+from sphcli.run.config import solver_config
 
 STATS_HEADER = "Part;Time [s];Steps;DtMean [s];DtMin [s];DtMax [s];DtMinClamped;Excluded;Np;Wall [s];PartSteps/s"
 
@@ -54,7 +54,7 @@ class Run:
                 raise UserError(f"{self.case.particles_path}: the case asks for mDBC (Boundary = 2) but the "
                                 f"particle file has no normals; run sph gencase again", file=str(self.case.xml_path))
             mdbc = {"normals": init.extra["normal"], "bdist": init.extra["bdist"]}
-        from .motiondriver import build_motion_driver
+        from sphcli.run.motion import build_motion_driver
         self.motion = build_motion_driver(self.case, init, self.outdir, h=self.cfg.h, log=log)
         if self.motion is not None:
             mdbc["moving_obj"] = self.motion.moving_obj
@@ -81,7 +81,7 @@ class Run:
         el = self.case.root.find("execution/special/gauges")
         if el is None:
             return None
-        from .measure.inrun import InRunGauges
+        from sphcli.measure.inrun import InRunGauges
         c = dict(self.init.constants)
         c.update(timeout=self.tout, timemax=self.tmax, h=self.cfg.h)
         return InRunGauges.from_xml(el, c, self.outdir)

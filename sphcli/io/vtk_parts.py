@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import UserError
-from ..fileutil import atomic_path
-from ..partio import PartData
+from sphcli.errors import UserError
+from sphcli.io.atomic import atomic_path
+from sphcli.io.partio import PartData
 
 PVARS = ("idp", "vel", "rhop", "press", "type", "mk")
 

@@ -39,8 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _kernels as K
-from .mesh import Geometry, GeometryError, require_closed
+from sphcli.gencase import mesh_kernels as K
+from sphcli.gencase.mesh import Geometry, GeometryError, require_closed
 
 ON_SURFACE = 1e-6        # dp: a node this close to the surface is on it (counts as inside for a fill)
 

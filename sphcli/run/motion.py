@@ -33,7 +33,7 @@ restart file (keys ``motion_awas<k>_*``) and read back. With ``savedata`` > 0 th
 
 Checks before any step (each one :class:`sphcli.errors.CaseError` line): a paddle mkbound that is no mk of the case
 or not a moving boundary; a wave the paddle cannot make (Miche / depth-limited breaking, from
-:mod:`sphcli.wavepaddles`); a paddle whose largest excursion would leave the simulation domain; an AWAS gauge
+:mod:`sphcli.casedef.wavepaddles`); a paddle whose largest excursion would leave the simulation domain; an AWAS gauge
 outside the domain or not in the fluid at t = 0; an mvfile whose time does not increase.
 """
 from __future__ import annotations
@@ -45,10 +45,10 @@ import numpy as np
 
 from solver.waves.motion import MotionChain
 
-from .errors import CaseError
-from .fileutil import atomic_write_text
-from .partio import TYPE_FLUID, TYPE_MOVING
-from .wavepaddles import check_paddles_move, describe, parse_motion, parse_wavepaddles
+from sphcli.errors import CaseError
+from sphcli.io.atomic import atomic_write_text
+from sphcli.io.partio import TYPE_FLUID, TYPE_MOVING
+from sphcli.casedef.wavepaddles import check_paddles_move, describe, parse_motion, parse_wavepaddles
 
 AWAS_STATE = ("displacement", "velocity", "u_corr_prev", "active", "drift_active", "_corr_start", "_corr_sign",
               "n_limited")
@@ -58,8 +58,8 @@ def surface_elevation(pos, rho, x, y, zs, h, massfluid, limit, data2d):
     """z of the free surface on the vertical line (x, y, zs) from fluid particles ``pos`` (n, 3), ``rho`` (n,):
     kernel-summed mass at each z compared with ``limit`` [kg/m^dim] (see :mod:`sphcli.measure.inrun`). Only the
     particles within 2h of the line are used. Returns nan when the line holds no fluid."""
-    from .measure.core import surface_from_mass
-    from .measure.kernel import CellList, kernel_sums
+    from sphcli.measure.core import surface_from_mass
+    from sphcli.measure.kernel import CellList, kernel_sums
     sel = np.abs(pos[:, 0] - x) <= 2.0 * h
     if not data2d:
         sel &= np.abs(pos[:, 1] - y) <= 2.0 * h
@@ -266,7 +266,7 @@ def _check_paddle_depth(p, pm, paddle_pos, fluid_pos, dp, h):
 
 
 def _number_fn(case):
-    from .casedef.xmlutil import Ctx
+    from sphcli.casedef.xmlutil import Ctx
     return Ctx(case.xml_path).number
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .fileutil import atomic_path
+from sphcli.io.atomic import atomic_path
 
 _VTK_TYPES = {np.dtype(np.float32): ("float", ">f4"), np.dtype(np.float64): ("double", ">f8"),
               np.dtype(np.int32): ("int", ">i4"), np.dtype(np.uint32): ("unsigned_int", ">u4"),

@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import CaseError
+from sphcli.errors import CaseError
 
 MESH_SUFFIXES = {".stl", ".ply", ".obj", ".off"}
 VTK_SUFFIXES = {".vtk", ".vtp", ".vtu"}

@@ -37,7 +37,7 @@ from solver.waves.awas import AWASController
 from solver.waves.motion import MotionChain, MotionError, Segment
 from solver.waves.piston import PistonMotion
 
-from .errors import CaseError, NotSupportedError
+from sphcli.errors import CaseError, NotSupportedError
 
 #: number(elem, attr, text) -> float; pass the case model's ``Ctx.number`` to get ``#expr`` values.
 NumberFn = Callable[[object, str, str], float]

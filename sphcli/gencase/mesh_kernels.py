@@ -1,4 +1,4 @@
-"""numba kernels for :mod:`sphcli.geometry.lattice`. Everything is in lattice units: u = (p - pointref) / dp, so
+"""numba kernels for :mod:`sphcli.gencase.lattice`. Everything is in lattice units: u = (p - pointref) / dp, so
 lattice nodes sit at integer coordinates and radii are in dp.
 
 Each selection kernel runs twice over its elements (triangles or segments): once counting the candidate nodes per

@@ -1,7 +1,7 @@
 """Synthetic particle snapshots with known answers (hydrostatic lattices) for tests and checks."""
 import numpy as np
 
-from sphcli.partio import MkBlock, PartData
+from sphcli.io.partio import MkBlock, PartData
 
 G = 9.81
 

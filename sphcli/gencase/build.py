@@ -3,7 +3,7 @@
 Writes, in ``outdir`` (everything is built in memory first; each file is written atomically, the case XML last, so
 an interrupted run never leaves a case that :func:`sphcli.casedef.load_resolved_case` would accept):
 
-* ``<Name>.h5``: the particles (:mod:`sphcli.partio`): float64 positions, zero velocities, the initial density
+* ``<Name>.h5``: the particles (:mod:`sphcli.io.partio`): float64 positions, zero velocities, the initial density
   (``rhopgradient``), ids numbered fixed boundary first, then moving, floating, fluid; inside a type by mk, inside an
   mk in lattice order (x slowest, z fastest), which is GenCase's numbering;
 * ``<Name>_All.vtk``, ``<Name>_Bound.vtk``, ``<Name>_Fluid.vtk``: the same particles for ParaView;
@@ -26,12 +26,12 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from .casedef.constantsdef import hydrostatic_density
-from .casedef.model import CaseDef
-from .errors import CaseError, UserError
-from .fileutil import atomic_path
-from .partio import (TYPE_FIXED, TYPE_FLUID, TYPE_MOVING, TYPE_NAMES, MkBlock, PartData, write_particles)
-from .vtkout import particles_vtk_bytes
+from sphcli.casedef.constantsdef import hydrostatic_density
+from sphcli.casedef.model import CaseDef
+from sphcli.errors import CaseError, UserError
+from sphcli.io.atomic import atomic_path
+from sphcli.io.partio import (TYPE_FIXED, TYPE_FLUID, TYPE_MOVING, TYPE_NAMES, MkBlock, PartData, write_particles)
+from sphcli.io.vtk import particles_vtk_bytes
 
 GENERATED = ("particles", "constants", "domain")      # execution children gencase (re)writes
 
@@ -189,7 +189,7 @@ def build(case: CaseDef):
     data = PartData(idp=np.arange(len(mk), dtype=np.uint32), pos=pos, vel=np.zeros((len(mk), 3), np.float32),
                     rhop=rhop.astype(np.float32), constants=pconst, counts=counts, mkblocks=mkblocks)
     # mDBC (Boundary = 2) only: per-particle normal and interface distance (zeros for the fluid); DBC stores none
-    from . import gencase_normals
+    from sphcli.gencase import case_normals as gencase_normals
     if gencase_normals.wants_mdbc(case):
         normal, bdist, how = gencase_normals.compute(case, pos, keys, ~fluid, c)
         data.extra = {"normal": normal, "bdist": bdist}
@@ -225,7 +225,7 @@ def gencase(case_def: CaseDef, outdir) -> GenResult:
     name = case_def.name
     fluid = data.type == TYPE_FLUID
     if "normal" in data.extra:
-        from .gencase_normals import validate
+        from sphcli.gencase.case_normals import validate
         bad_vtk = outdir / f"{name}_NormalsBad.vtk"
         try:
             outdir.mkdir(parents=True, exist_ok=True)

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
+from sphcli.errors import UserError
 
 
 def ghost_vectors(normal: np.ndarray, bdist: np.ndarray) -> np.ndarray:
@@ -131,7 +131,7 @@ def profile_solid(points, zbottom: float):
 
 
 def polyline_solid(poly, zbottom: float | None = None):
-    """Shapely solid region of a :class:`sphcli.geometry.lattice.Polyline2D`: a closed section -> its polygon(s);
+    """Shapely solid region of a :class:`sphcli.gencase.lattice.Polyline2D`: a closed section -> its polygon(s);
     an open bed polyline (x increasing) -> the region under it down to ``zbottom``."""
     from shapely.geometry import LineString, MultiLineString
     from shapely.ops import polygonize, unary_union
@@ -158,7 +158,7 @@ def polyline_solid(poly, zbottom: float | None = None):
 # -------------------------------------------------------------------------------------------------------------- 3D
 
 def mesh_normals(pos, geom, dp, *, fluid_side: str = "outside"):
-    """3D normals from a triangle mesh (:class:`sphcli.geometry.Geometry`).
+    """3D normals from a triangle mesh (:class:`sphcli.gencase.mesh.Geometry`).
 
     ``fluid_side``: ``outside`` (the mesh is a solid body in the fluid: its outward normal points to the fluid) or
     ``inside`` (a tank: the fluid is inside). With c the nearest mesh point and s the signed distance (positive on
