@@ -16,8 +16,10 @@ flume:
 smoke:
 	$(MAKE) -C cases/ciem_flume smoke
 
-# error against run time: dam break at dp 0.04/0.02/0.01, hydrostatic tank, stiff settings
+# error against run time: the validations against theory that take minutes (pytest -m validation: wave
+# generation to second order, AWAS), then the dam break at dp 0.04/0.02/0.01, hydrostatic tank, stiff settings
 validate:
+	$(PYTHON) -m pytest -m validation -v -p no:cacheprovider
 	sph validate dambreak --out validation
 	sph validate hydrostatic --out validation
 	sph validate stiff --out validation

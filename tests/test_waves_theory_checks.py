@@ -29,7 +29,7 @@ DP = 0.05            # second-order test
 DP_AWAS = 0.04
 
 
-@pytest.mark.slow
+@pytest.mark.validation
 def test_second_order_paddle_removes_the_free_second_harmonic(tmp_path):
     # a 14 m flume and gauges over x = 1 .. 5 m (half the 8.3 m beat of bound and free waves) keep it affordable
     res, ratio = waves.harmonic_check(dp=DP, workdir=tmp_path, parallel=True, flume=14.0, tmax=13.0,
@@ -46,7 +46,7 @@ def test_second_order_paddle_removes_the_free_second_harmonic(tmp_path):
         assert abs(res[order]["L_err"]) < 0.05
 
 
-@pytest.mark.slow
+@pytest.mark.validation
 def test_awas_standing_wave_and_absorption(tmp_path):
     res, ratio = waves.awas_check(dp=DP_AWAS, workdir=tmp_path, parallel=True, out=print)
     H, T = 0.1, 1.5
