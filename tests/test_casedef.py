@@ -263,14 +263,16 @@ def test_simulationdomain_resolution(tmp_path):
     assert e.value.line == line_of(text, "default + 1")
 
 
-def test_special_motion_normals_are_kept(tmp_path):
+def test_special_motion_normals_are_typed(tmp_path):
     extra = '<motion><objreal ref="0"><begin mov="1" start="0"/><mvnull id="1"/></objreal></motion>' \
             '<normals><norgeometry><distanceh v="2"/></norgeometry></normals>'
-    ex = '<special><gauges><swl name="g"><point0 x="0" y="0" z="0"/></swl></gauges></special>'
+    ex = '<special><gauges><swl name="g"><point0 x="0" y="0" z="0"/><point2 x="0" y="0" z="#2*2"/></swl></gauges>' \
+         '</special>'
     case = load_case_def(write(tmp_path, case_xml(TANK, casedef_extra=extra, execution_extra=ex)))
-    assert case.special.find("gauges/swl").get("name") == "g"
-    assert case.motion.find("objreal") is not None and case.normals is not None
-    assert case.moving_mkbounds == {0}
+    (g,) = case.gauges.gauges
+    assert g.name == "g" and g.point2 == (0.0, 0.0, 4.0) and g.kind == "swl"
+    assert [o.ref for o in case.motion.objects] == [0] and case.normals is not None
+    assert case.moving_mkbounds == {0} and case.wavepaddles.pistons == []
 
 
 # -- bad input: one CaseError with the right line ------------------------------------------------------------------
@@ -346,3 +348,35 @@ def test_3d_tank_and_fill(tmp_path):
     assert np.sum(mk == 1) == 9 * 9 * 5
     c = case.constantsdef.compute(0.1, False, 0.4)
     assert c["h"] == pytest.approx(math.sqrt(3) * 0.1) and c["massfluid"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("old, new, marker", [
+    ('<mkconfig boundcount="240"', '<mkconfig boundcount="nan"', "<mkconfig"),
+    ('key="Visco" value="0.01"', 'key="Visco" value="inf"', 'key="Visco"'),
+    ('<pointmin x="-1" y="0" z="-1"/>', '<pointmin x="nan" y="0" z="-1"/>', "<pointmin"),
+])
+def test_non_finite_numbers_refused_with_line(tmp_path, old, new, marker):
+    # issue 14: nan/inf went on as numbers (or crashed int()) instead of one error line
+    text = case_xml(TANK)
+    assert old in text
+    text = text.replace(old, new)
+    err = _err(tmp_path, text, marker)
+    assert "finite" in str(err)
+
+
+@pytest.mark.parametrize("key", ["Kernel", "VerletSteps"])
+def test_non_finite_integer_parameter(tmp_path, key):
+    text = case_xml(TANK, params=PARAMS + f'\n<parameter key="{key}" value="nan"/>')
+    assert "finite" in str(_err(tmp_path, text, f'key="{key}"'))
+
+
+def test_paddle_motion_gauge_errors_name_the_def(tmp_path):
+    # the typed sections are parsed with the Def: their mistakes name Test_Def.xml and the element's line
+    paddle = ('<special><wavepaddles><piston><mkbound value="0"/><depth value="1"/><waveheight value="0.1"/>'
+              '\n<waveperiod value="0"/></piston></wavepaddles></special>')
+    assert "waveperiod" in str(_err(tmp_path, case_xml(TANK, execution_extra=paddle), "<waveperiod"))
+    motion = '<motion><objreal ref="0"><begin mov="1" start="0"/>\n<mvspin id="1"/></objreal></motion>'
+    assert "mvspin" in str(_err(tmp_path, case_xml(TANK, casedef_extra=motion), "<mvspin"))
+    gauges = '<special><gauges><swl name="g"><point0 x="0" y="0" z="0"/>\n<piont2 x="0" y="0" z="1"/></swl>' \
+             '</gauges></special>'
+    assert "'point2'" in str(_err(tmp_path, case_xml(TANK, execution_extra=gauges), "<piont2"))

@@ -100,7 +100,8 @@ def test_files_and_resolved_case(dambreak):
     assert rc.domain == ((0.0, 0.0, 0.0), (4.0, 0.0, 4.5))
     assert rc.counts == res.counts and [(b.mk, b.begin, b.count) for b in rc.mkblocks] == [(10, 0, 1001),
                                                                                           (1, 1001, 20000)]
-    assert rc.root.find("execution/special/gauges") is not None
+    assert [g.name for g in rc.gauges.gauges] == ["Swl_x02", "Swl_z003"] and rc.gauges.default.output is True
+    assert rc.mkconfig.fluidcount == 9 and rc.bound_blocks()[0].mk == 10 and rc.motion.objects == []
     assert load_resolved_case(rc.xml_path).name == rc.name
 
 
@@ -233,3 +234,34 @@ def test_cli_unreadable_path(tmp_path):
                        capture_output=True, text=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "not found" in r.stderr
     assert not (tmp_path / "o").exists()
+
+
+PISTON_CASE = ROOT / "cases" / "piston_flume" / "CasePistonFlume_Def.xml"
+
+
+@pytest.mark.parametrize("old, new, msg", [
+    ('<waveperiod value="1.5" />', '<waveperiod value="0" />', "waveperiod must be positive"),
+    ('<waveheight value="0.1" />', '<waveheight value="-0.1" />', "waveheight must be positive"),
+    ('<waveorder value="1" />', '<waveorder value="3" />', "waveorder must be 1 or 2"),
+    ('<depth value="0.5" />', '<depth value="2" />', "deep"),
+])
+def test_cli_paddle_error_names_the_def_and_keeps_a_good_out(tmp_path, old, new, msg):
+    # issue 14: wave-paddle errors were found after gencase had written OUT, named OUT/case.xml:66 and replaced a
+    # good case. Now: one error line naming the *_Def.xml and its line, and the OUT of the good case untouched
+    from sphcli.cli import cli
+    out = tmp_path / "out"
+    assert CliRunner().invoke(cli, ["gencase", str(PISTON_CASE), str(out)]).exit_code == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    text = PISTON_CASE.read_text()
+    assert old in text
+    src = tmp_path / "Bad_Def.xml"
+    src.write_text(text.replace(old, new))
+    r = subprocess.run([sys.executable, "-c", "from sphcli.cli import main; main()", "gencase", str(src), str(out)],
+                       capture_output=True, text=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    (line,) = r.stderr.strip().splitlines()
+    assert line.startswith(f"error: {src}:") and msg in line, line
+    n = int(line.split(f"{src}:")[1].split()[0].rstrip(":"))
+    marker = new if "depth" not in new else "<piston>"
+    assert n == next(k for k, t in enumerate(src.read_text().splitlines(), 1) if marker.strip() in t)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

@@ -1,11 +1,12 @@
 """In-run gauges (sphcli.measure.inrun.InRunGauges) on synthetic particle arrays."""
 import math
 import time
-import xml.etree.ElementTree as ET
-
 import numpy as np
 import pytest
+from lxml import etree
 
+from sphcli.casedef.gauges import parse_gauges
+from sphcli.casedef.xmlutil import Ctx
 from sphcli.errors import CaseError, NotSupportedError
 from sphcli.measure.inrun import InRunGauges
 from synthetic_particles import lattice_2d
@@ -24,7 +25,11 @@ XML = """<gauges>
 def make(tmp_path, xml=XML):
     d, surf = lattice_2d(lx=1.0, lz=0.5, dp=0.02)
     c = dict(d.constants, timeout=0.1, timemax=1.0)
-    return InRunGauges.from_xml(ET.fromstring(xml), c, tmp_path), d, surf
+    return InRunGauges.from_spec(spec(xml), c, tmp_path), d, surf
+
+
+def spec(xml, file="c.xml"):
+    return parse_gauges(etree.fromstring(xml), Ctx(file))
 
 
 def shuffled(d, vel):
@@ -34,7 +39,9 @@ def shuffled(d, vel):
 
 
 def test_none_without_element(tmp_path):
-    assert InRunGauges.from_xml(None, {"dp": 0.01, "h": 0.014, "massfluid": 0.1}, tmp_path) is None
+    assert parse_gauges(None) is None
+    assert parse_gauges(etree.fromstring("<special><wavepaddles/></special>")) is None
+    assert InRunGauges.from_spec(None, {"dp": 0.01, "h": 0.014, "massfluid": 0.1}, tmp_path) is None
 
 
 def test_swl_vel_maxz_values_and_csv(tmp_path):
@@ -89,6 +96,34 @@ def test_xml_errors(tmp_path):
         make(tmp_path, "<gauges><velocity name='v'><point x='a' y='0' z='0'/></velocity></gauges>")
 
 
+@pytest.mark.parametrize("body, message, line", [
+    ("<swl name='a'>\n<point0 x='0' y='0' z='0'/><pont2 x='0' y='0' z='1'/></swl>", "'point2'", 2),
+    ("<swl name='a'><point0 x='0' y='0' z='0'/>\n<point2 x='0' y='0' z='1'/>\n<pointdp coefdp='-1'/></swl>",
+     "pointdp must be positive", 3),
+    ("<swl name='a'><point0 x='0' y='0' z='0'/><point2 x='0' y='0' z='1'/></swl>\n<swl name='a'>"
+     "<point0 x='1' y='0' z='0'/><point2 x='1' y='0' z='1'/></swl>", "duplicate gauge name", 2),
+    ("<velocity name='v'>\n<point x='0' y='0' z='nan'/></velocity>", "finite", 2),
+    ("<maxz name='m'><point0 x='0' y='0' z='0'/></maxz>", "height", 1),
+    ("<default>\n<output value='maybe'/></default>", "true or false", 2),
+    ("\n<swll name='a'/>", "'swl'", 2),
+])
+def test_xml_errors_name_file_and_line(body, message, line):
+    with pytest.raises(CaseError, match=message) as ei:
+        spec(f"<gauges>{body}</gauges>", file="Case_Def.xml")
+    assert ei.value.file == "Case_Def.xml" and ei.value.line == line, str(ei.value)
+
+
+def test_typed_spec_inherits_timing():
+    s = spec("<gauges><default><computedt value='0.1'/><output value='true'/></default>"
+             "<swl name='a'><computedt value='0.05'/><point0 x='0' y='0' z='0'/><point2 x='0' y='0' z='1'/>"
+             "<pointdp value='0.01'/><masslimit coef='0.3'/></swl><maxz name='m'><point0 x='1' y='0' z='0'/>"
+             "<height value='2'/></maxz></gauges>")
+    a, m = s.gauges
+    assert s.default.computedt == 0.1 and s.default.output is True and s.default.outputdt is None
+    assert a.timing.computedt == 0.05 and a.timing.output is None and a.step(0.02) == 0.01
+    assert a.mass_limit(0.4, True) == pytest.approx(0.12) and m.distlimit(0.02) == 0.02 and m.height == 2.0
+
+
 def test_output_default_false_like_dualsphysics(tmp_path):
     g, d, _ = make(tmp_path, "<gauges><velocity name='v'><point x='0.4' y='0' z='0.2'/></velocity></gauges>")
     g.sample(0.0, *shuffled(d, np.zeros((d.n, 3))))
@@ -109,7 +144,7 @@ def test_speed_80_gauges_300k_particles(tmp_path):
                  f"z='1.2'/><pointdp coefdp='0.5'/></swl>" for i in range(80))
     xml = f"<gauges><default><computedt value='0.025'/></default>{gl}</gauges>"
     c = dict(dp=dp, h=1.4142 * dp, massfluid=0.1, data2d=True)
-    g = InRunGauges.from_xml(ET.fromstring(xml), c, tmp_path)
+    g = InRunGauges.from_spec(spec(xml), c, tmp_path)
     args = (pos, np.zeros((n, 3)), np.full(n, 1000.0), np.ones(n, bool))
     g.sample(0.0, *args)                               # compile / warm up
     t0 = time.perf_counter()

@@ -119,38 +119,64 @@ def test_no_motion_no_driver(tmp_path):
     assert driver(out) is None
 
 
-@pytest.mark.parametrize("case, message", [
-    ("nomk", "is no boundary mk"),
-    ("fixed", "is not a moving boundary"),
-    ("breaking", "cannot be generated"),
-    ("gauge_dry", "not in the fluid"),
-    ("gauge_out", "outside the simulation domain"),
-    ("depth", "deep"),
+BAD = {  # case -> (make() arguments, message, the Def line the error names: a marker on it)
+    "nomk": (dict(paddles=PISTON.replace('<mkbound value="1"/>', '<mkbound value="7"/>')), "is no boundary mk",
+             "<wavepaddles><piston>"),
+    "fixed": (dict(motion=MOTION.replace('<objreal ref="1"><begin mov="1" start="0"/><mvnull id="1"/></objreal>', "")),
+              "is not a moving boundary", "<wavepaddles><piston>"),
+    "breaking": (dict(height=0.35), "cannot be generated", "<waveheight"),
+    "gauge_dry": (dict(awas=True, gx=2.12), "not in the fluid", "<awas_zsurf>"),    # in the end wall: no fluid
+    "gauge_out": (dict(awas=True, gx=5.0), "outside the simulation domain", "<awas_zsurf>"),
+    "depth": (dict(paddles=PISTON.replace('<depth value="0.4"/>', '<depth value="0.6"/>')), "deep",
+              "<wavepaddles><piston>"),
+    "objreal": (dict(motion=MOTION.replace('<objreal ref="2">', '<objreal ref="5">')), "names no boundary mk",
+                '<objreal ref="5">'),
+    "order": (dict(order=3), "waveorder", "<waveorder"),
+}
+
+
+def _line_of(text, marker):
+    return next(n for n, line in enumerate(text.splitlines(), 1) if marker in line)
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_input_fails_gencase_naming_the_def(tmp_path, case):
+    # every check the run makes on the motion and the paddles runs at gencase, before anything is written; the
+    # error names the user's *_Def.xml and the element's line (issue 14: not OUT/Case.xml, not after writing OUT)
+    kw, message, marker = BAD[case]
+    with pytest.raises(CaseError, match=message) as ei:
+        make(tmp_path, **kw)
+    src = tmp_path / "t" / "Tank_Def.xml"
+    assert "\n" not in str(ei.value) and ei.value.file == str(src)
+    assert ei.value.line == _line_of(src.read_text(), marker), str(ei.value)
+    assert not (tmp_path / "t" / "out").exists()
+
+
+def test_failed_gencase_leaves_an_existing_out_untouched(tmp_path):
+    out = make(tmp_path)
+    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.iterdir()}
+    src = out.parent / "Tank_Def.xml"
+    src.write_text(src.read_text().replace('<depth value="0.4"/>', '<depth value="0.6"/>'))
+    with pytest.raises(CaseError, match="deep"):
+        gencase(load_case_def(src), out)
+    assert {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.iterdir()} == before
+
+
+@pytest.mark.parametrize("edit, message", [
+    (('<mkbound value="1"/>', '<mkbound value="7"/>'), "is no boundary mk"),
+    (('<depth value="0.4"/>', '<depth value="0.6"/>'), "deep"),
+    (('<waveorder value="1"/>', '<waveorder value="3"/>'), "waveorder"),
 ])
-def test_bad_input_one_caseerror(tmp_path, case, message):
-    kw = {}
-    if case == "nomk":
-        kw["paddles"] = PISTON.replace('<mkbound value="1"/>', '<mkbound value="7"/>')
-    elif case == "fixed":
-        kw["motion"] = MOTION.replace('<objreal ref="1"><begin mov="1" start="0"/><mvnull id="1"/></objreal>', "")
-    elif case == "breaking":
-        kw["height"] = 0.35
-    elif case == "gauge_dry":
-        kw.update(awas=True, gx=2.12)     # inside the end wall: in the domain, no fluid
-    elif case == "gauge_out":
-        kw.update(awas=True, gx=5.0)
-    elif case == "depth":
-        kw["paddles"] = PISTON.replace('<depth value="0.4"/>', '<depth value="0.6"/>')
-    if case == "breaking":
-        with pytest.raises(CaseError, match=message) as ei:
-            out = make(tmp_path, **kw)
-            Run(out, progress=False, log=lambda *a: None)
-    else:
-        out = make(tmp_path, **kw)
-        with pytest.raises(CaseError, match=message) as ei:
-            Run(out, progress=False, log=lambda *a: None)
-    assert "\n" not in str(ei.value)
-    assert not (out.parent / "out" / "data" / "Part_0000.h5").exists() if case != "breaking" else True
+def test_hand_edited_resolved_case_is_refused_at_run(tmp_path, edit, message):
+    out = make(tmp_path)
+    xml = out / "Tank.xml"
+    text = xml.read_text()
+    assert edit[0] in text
+    xml.write_text(text.replace(*edit))
+    with pytest.raises(CaseError, match=message) as ei:
+        Run(out, progress=False, log=lambda *a: None)
+    assert ei.value.file == str(xml) and "\n" not in str(ei.value)
+    assert not (out / "data" / "Part_0000.h5").exists()
 
 
 def test_motion_file_must_increase(tmp_path):
@@ -160,9 +186,8 @@ def test_motion_file_must_increase(tmp_path):
       <mvfile id="1" duration="1"><file name="{mf}" fields="2" fieldtime="0" fieldx="1"/></mvfile></objreal>
       <objreal ref="1"><begin mov="1" start="0"/><mvnull id="1"/></objreal></motion>"""
     with pytest.raises(CaseError, match="increase") as ei:
-        out = make(tmp_path, motion=motion)
-        Run(out, progress=False, log=lambda *a: None)
-    assert "\n" not in str(ei.value)
+        make(tmp_path, motion=motion)                    # at gencase: the time series is read with the case
+    assert "\n" not in str(ei.value) and ei.value.file == str(mf) and ei.value.line == 4
 
 
 @pytest.mark.parametrize("step", [1, 2])

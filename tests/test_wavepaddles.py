@@ -5,6 +5,7 @@ from lxml import etree
 
 from sphcli.errors import CaseError, NotSupportedError
 from sphcli.casedef.wavepaddles import (check_paddles_move, describe, parse_motion, parse_piston, parse_wavepaddles)
+from sphcli.casedef.xmlutil import Ctx
 
 CIEM = """<execution>
   <special>
@@ -34,7 +35,7 @@ def xml(text):
 
 
 def test_piston_defaults_and_values():
-    wp = parse_wavepaddles(xml(CIEM), file="case.xml")
+    wp = parse_wavepaddles(xml(CIEM), Ctx("case.xml"))
     assert len(wp.pistons) == 1
     p = wp.pistons[0]
     assert (p.mkbound, p.waveorder, p.depth, p.waveheight, p.waveperiod, p.ramp) == (10, 2, 2.65, 0.55, 6.0, 2.0)
@@ -58,15 +59,10 @@ def test_attribute_form_and_phase_units():
     assert p.motion().amp1 == pytest.approx(1.2 * 0.5 * p.facts().stroke)
 
 
-def test_number_hook_for_expressions():
-    seen = []
-
-    def number(elem, attr, text):
-        seen.append(text)
-        return 2.65 if text == "#Depth" else float(text)
+def test_expressions_use_the_case_constants():
     p = parse_piston(xml('<piston><mkbound value="1"/><depth value="#Depth"/><waveheight value="0.3"/>'
-                         '<waveperiod value="6"/></piston>'), number=number)
-    assert p.depth == 2.65 and "#Depth" in seen
+                         '<waveperiod value="6"/></piston>'), Ctx("c.xml", {"Depth": 2.65}))
+    assert p.depth == 2.65
     with pytest.raises(CaseError, match="newvarcte"):
         parse_piston(xml('<piston><mkbound value="1"/><depth value="#Depth"/><waveheight value="0.3"/>'
                          '<waveperiod value="6"/></piston>'))
@@ -74,7 +70,7 @@ def test_number_hook_for_expressions():
 
 def _err(text, **kw):
     with pytest.raises(CaseError) as ei:
-        parse_wavepaddles(xml(text), file="c.xml", **kw)
+        parse_wavepaddles(xml(text), Ctx("c.xml"), **kw)
     return ei.value
 
 
@@ -156,7 +152,7 @@ MOTION = """<casedef><motion>
 
 
 def test_motion_parse_and_chain():
-    md = parse_motion(xml(MOTION), file="c.xml")
+    md = parse_motion(xml(MOTION), Ctx("c.xml"))
     refs = md.by_ref()
     assert set(refs) == {10, 11}
     o = refs[11]
@@ -173,7 +169,7 @@ def test_motion_parse_and_chain():
 
 
 def test_paddle_must_move():
-    wp = parse_wavepaddles(xml(CIEM), file="c.xml")
+    wp = parse_wavepaddles(xml(CIEM), Ctx("c.xml"))
     check_paddles_move(wp, parse_motion(xml(MOTION)))
     md = parse_motion(xml(MOTION.replace('ref="10"', 'ref="12"')))
     with pytest.raises(CaseError, match="moving boundary"):
@@ -182,7 +178,7 @@ def test_paddle_must_move():
 
 def _merr(text, **kw):
     with pytest.raises(CaseError) as ei:
-        parse_motion(xml(text), file="c.xml", **kw)
+        parse_motion(xml(text), Ctx("c.xml"), **kw)
     return ei.value
 
 
@@ -205,24 +201,30 @@ def test_mvfile(tmp_path):
     (tmp_path / "mov.csv").write_text("time;x\n0;0\n1;0.5\n3;-0.5\n")
     text = ('<motion><objreal ref="1"><begin mov="1" start="0"/><mvfile id="1">'
             '<file name="mov.csv" fields="2" fieldtime="0" fieldx="1"/></mvfile></objreal></motion>')
-    ch = parse_motion(xml(text), file=str(tmp_path / "case.xml")).objects[0].chain()
+    ch = parse_motion(xml(text), Ctx(tmp_path / "case.xml")).objects[0].chain()
     d, v = ch.state(2.0)
     assert d[0] == pytest.approx(0.0) and v[0] == pytest.approx(-0.5)
     (tmp_path / "bad.csv").write_text("time;x\n0;0\n1;0.5\n1;0.7\n")
     with pytest.raises(CaseError) as ei:
-        parse_motion(xml(text.replace("mov.csv", "bad.csv")), file=str(tmp_path / "case.xml"))
+        parse_motion(xml(text.replace("mov.csv", "bad.csv")), Ctx(tmp_path / "case.xml"))
     assert "increase" in ei.value.message and ei.value.line == 4 and ei.value.file.endswith("bad.csv")
     with pytest.raises(CaseError, match="not found"):
-        parse_motion(xml(text.replace("mov.csv", "none.csv")), file=str(tmp_path / "case.xml"))
+        parse_motion(xml(text.replace("mov.csv", "none.csv")), Ctx(tmp_path / "case.xml"))
 
 
-def test_gencase_prints_the_wave_facts(tmp_path):
-    # the issue asks for the wave theory facts at gencase and at run start: k, L, celerity, stroke, Ursell
+def test_gencase_prints_the_wave_facts(tmp_path, monkeypatch):
+    # the issue asks for the wave theory facts at gencase and at run start: k, L, celerity, stroke, Ursell. They come
+    # from the typed case, not from reading back what gencase wrote
     from pathlib import Path
 
     from click.testing import CliRunner
 
+    import sphcli.casedef.resolved
     from sphcli.cli import cli
+
+    def no_read_back(*a, **k):
+        raise AssertionError("gencase read its own output back")
+    monkeypatch.setattr(sphcli.casedef.resolved, "load_resolved_case", no_read_back)
     case = Path(__file__).resolve().parents[1] / "cases" / "piston_flume" / "CasePistonFlume_Def.xml"
     r = CliRunner().invoke(cli, ["gencase", str(case), str(tmp_path / "out")])
     assert r.exit_code == 0, r.output

@@ -17,9 +17,13 @@ Computed exactly as GenCase does (dim = 2 in 2D, 3 in 3D):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
 
 from sphcli.errors import NotSupportedError
+from sphcli.io.partio import CONSTANT_KEYS
 from sphcli.casedef.xmlutil import Ctx, children
 
 KNOWN = {"lattice", "gravity", "rhop0", "rhopgradient", "hswl", "gamma", "speedsystem", "coefsound", "speedsound",
@@ -68,6 +72,63 @@ class ConstantsDef:
         }
 
 
+@dataclass(frozen=True)
+class CaseConstants(Mapping):
+    """The constants of a generated case: the one source the run, the motion checks, the in-run gauges and the part
+    files' attributes take them from (gencase computes them, ``<execution><constants>`` of the resolved case holds
+    them). Attributes, or read-only mapping access (``c["dp"]``) for the post tools' dict habits. ``cs0`` is the
+    speed of sound (``speedsound``)."""
+    dp: float
+    h: float
+    b: float
+    cs0: float
+    rhop0: float
+    gamma: float
+    gravity: tuple
+    cflnumber: float
+    massbound: float
+    massfluid: float
+    data2d: bool
+    data2dposy: float
+    coefh: float
+    hswl: float | None
+
+    @classmethod
+    def from_computed(cls, c: dict, data2dposy: float) -> "CaseConstants":
+        """From :meth:`ConstantsDef.compute`'s dict (gencase)."""
+        return cls(**{f.name: c[f.name] for f in fields(cls) if f.name != "data2dposy"},
+                   data2dposy=float(data2dposy))
+
+    @property
+    def gravity_abs(self) -> float:
+        return gravity_abs(self.gravity)
+
+    def part_attributes(self) -> dict:
+        """The constants attributes of a particle file: floats, and data2d as 0/1 (what post tools read)."""
+        out = {k: float(getattr(self, k)) for k in CONSTANT_KEYS}
+        out["data2d"] = int(bool(self.data2d))
+        return out
+
+    def replace(self, **changes) -> "CaseConstants":
+        return replace(self, **changes)
+
+    # read-only mapping
+    def __getitem__(self, key):
+        if key not in self._names():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __iter__(self):
+        return iter(self._names())
+
+    def __len__(self):
+        return len(self._names())
+
+    @classmethod
+    def _names(cls):
+        return [f.name for f in fields(cls)]
+
+
 def parse_constantsdef(elem, ctx: Ctx) -> ConstantsDef:
     cd = ConstantsDef()
     if elem is None:
@@ -109,6 +170,11 @@ def parse_constantsdef(elem, ctx: Ctx) -> ConstantsDef:
         raise ctx.error(elem, f"give only one of <coefh> (line {cd.lines['coefh']}) and <hdp> "
                               f"(line {cd.lines['hdp']}) to set h")
     return cd
+
+
+def gravity_abs(gravity) -> float:
+    """|g| as the run computes it (numpy's norm: the wave paddles' g, bit for bit)."""
+    return float(np.linalg.norm(np.asarray(gravity, dtype=float)))
 
 
 def hydrostatic_density(z_depth, rhop0: float, g: float, b: float, gamma: float):

@@ -4,13 +4,18 @@ Structure (DualSPHysics's): ``<case><casedef>`` with ``<predefinition>``, ``<con
 ``<mkconfig>``, ``<geometry>`` (``<definition>`` see geometry.py, ``<commands><mainlist>`` see commands.py),
 ``<motion>``, ``<normals>``; and ``<execution>`` with ``<special>`` and ``<parameters>`` (see parameters.py).
 
-``<motion>``, ``<normals>`` and ``<execution><special>`` are kept as untouched lxml elements for later features; a
-boundary mk referenced by a ``<motion><objreal ref="mkbound">`` is a moving boundary (ids after the fixed ones, as in
-DualSPHysics). ``<initials>``, ``<floatings>`` and ``<properties>`` change the generated particles and are not
-supported yet: they raise NotSupportedError rather than being ignored.
+``<motion>`` (:class:`~sphcli.casedef.wavepaddles.MotionDef`), ``<execution><special><wavepaddles>``
+(:class:`~sphcli.casedef.wavepaddles.WavePaddles`) and ``<execution><special><gauges>``
+(:class:`~sphcli.casedef.gauges.GaugesSpec`) are parsed here, by the same functions that read them back from the
+resolved case, so their mistakes name this file and line at ``sph gencase``. A boundary mk referenced by a
+``<motion><objreal ref="mkbound">`` is a moving boundary (ids after the fixed ones, as in DualSPHysics).
+``<normals>`` stays an lxml element (:mod:`sphcli.gencase.case_normals` reads it). ``<initials>``, ``<floatings>``
+and ``<properties>`` change the generated particles and are not supported yet: they raise NotSupportedError rather
+than being ignored.
 
 Loading also runs the mainlist, so every error (an unknown element, a fillbox seed outside any void region...) is
-raised here, before gencase writes anything.
+raised here, before gencase writes anything. The checks that need the particles (a paddle's mk, depth, excursion,
+AWAS gauge) run in :func:`sphcli.gencase.build.build`, still before anything is written.
 """
 from __future__ import annotations
 
@@ -21,11 +26,14 @@ import numpy as np
 from lxml import etree
 
 from sphcli.errors import NotSupportedError
-from sphcli.gencase.draw import DrawState, MkConfig, run_mainlist
-from sphcli.casedef.constantsdef import ConstantsDef, parse_constantsdef
+from sphcli.gencase.draw import DrawState, run_mainlist
+from sphcli.casedef.constantsdef import ConstantsDef, gravity_abs, parse_constantsdef
 from sphcli.casedef.expr import ExprError, evaluate
+from sphcli.casedef.gauges import GaugesSpec, parse_gauges
 from sphcli.casedef.geometry import Definition, Lattice, parse_definition
+from sphcli.casedef.mk import MkConfig
 from sphcli.casedef.parameters import DomainSpec, parse_parameters
+from sphcli.casedef.wavepaddles import MotionDef, WavePaddles, parse_motion, parse_wavepaddles
 from sphcli.casedef.xmlutil import Ctx, children, parse_xml
 
 CASEDEF_CHILDREN = {"predefinition", "constantsdef", "mkconfig", "geometry", "motion", "normals", "initials",
@@ -45,12 +53,12 @@ class CaseDef:
     definition: Definition
     lattice: Lattice
     parameters: dict                  # key -> typed value, defaults applied
-    parameter_lines: dict
     domain_spec: DomainSpec
     node_keys: np.ndarray             # drawn lattice nodes (sorted keys) ...
     node_mk: np.ndarray               # ... and their mk (void nodes removed)
-    moving_mkbounds: set = field(default_factory=set)
-    draw_log: list = field(default_factory=list)
+    motion: MotionDef = field(default_factory=MotionDef)
+    wavepaddles: WavePaddles = field(default_factory=WavePaddles)
+    gauges: GaugesSpec | None = None
     draw_shapes: list = field(default_factory=list)   # DrawState.shapes: per paint (line, tag, mk, keys, shape)
 
     @property
@@ -66,16 +74,13 @@ class CaseDef:
         return found[0] if found else None
 
     @property
-    def motion(self):
-        return self._find("casedef/motion")
-
-    @property
     def normals(self):
         return self._find("casedef/normals")
 
     @property
-    def special(self):
-        return self._find("execution/special")
+    def moving_mkbounds(self) -> set:
+        """mkbounds with an ``<objreal ref>``: the moving boundaries."""
+        return {o.ref for o in self.motion.objects}
 
     @property
     def data2d(self) -> bool:
@@ -116,16 +121,6 @@ def _mkconfig(casedef, ctx: Ctx) -> MkConfig:
     return mc
 
 
-def _moving(casedef, ctx: Ctx) -> set:
-    motion = ctx.child(casedef, "motion")
-    refs = set()
-    if motion is not None:
-        for obj in motion.iter("objreal"):
-            if obj.get("ref") is not None:
-                refs.add(ctx.int_attr(obj, "ref"))
-    return refs
-
-
 def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     """Parse, validate and draw a case definition; raises CaseError (file, line, element) on any mistake."""
     path = Path(path)
@@ -154,7 +149,11 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     if params_elem is None and require_parameters:
         raise ctx.error(execution if execution is not None else root,
                         "missing <execution><parameters> (TimeMax, TimeOut and Visco are required)")
-    parameters, domain, plines = parse_parameters(params_elem, ctx, require=require_parameters)
+    parameters, domain = parse_parameters(params_elem, ctx, require=require_parameters)
+    motion = parse_motion(ctx.child(casedef, "motion"), ctx, base_dir=path.parent)
+    special = ctx.child(execution, "special") if execution is not None else None
+    wavepaddles = parse_wavepaddles(special, ctx, gravity=gravity_abs(constants.gravity) or 9.81)
+    gauges = parse_gauges(special, ctx)
 
     lattice = Lattice(definition)
     commands = ctx.child(geometry, "commands", required=True)
@@ -166,6 +165,5 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     keep = mks != 0
     return CaseDef(path=path, name=case_name(path), tree=tree, names=dict(ctx.names), constantsdef=constants,
                    mkconfig=mkconfig, definition=definition, lattice=lattice, parameters=parameters,
-                   parameter_lines=plines, domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep],
-                   moving_mkbounds=_moving(casedef, ctx), draw_log=state.log,
-                   draw_shapes=state.shapes)
+                   domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], motion=motion,
+                   wavepaddles=wavepaddles, gauges=gauges, draw_shapes=state.shapes)

@@ -121,7 +121,7 @@ def _typed(ctx: Ctx, elem, key: str, spec: ParamSpec, text: str):
 
 
 def parse_parameters(elem, ctx: Ctx, *, require: bool = True):
-    """Return (parameters dict with defaults applied, DomainSpec, {key: line})."""
+    """Return (parameters dict with defaults applied, DomainSpec)."""
     values = defaults()
     lines: dict[str, int] = {}
     domain = DomainSpec()
@@ -157,7 +157,7 @@ def parse_parameters(elem, ctx: Ctx, *, require: bool = True):
     for k in ("TimeMax", "TimeOut"):
         if k in lines and values[k] <= 0:
             raise ctx.error(elem, f"parameter {k} must be positive (line {lines[k]})")
-    return values, domain, lines
+    return values, domain
 
 
 # ---------------------------------------------------------------------------------------------------------------

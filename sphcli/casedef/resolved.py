@@ -1,22 +1,32 @@
-"""What ``sph gencase`` wrote, read back for the solver and post tools: :func:`load_resolved_case`.
+"""What ``sph gencase`` wrote, read back for the solver: :func:`load_resolved_case` -> :class:`ResolvedCase`.
 
-``ResolvedCase`` fields: ``name``, ``xml_path``, ``particles_path`` (the .h5), ``constants`` (dp, h, b, cs0, rhop0,
-gamma, gravity (3-tuple), cflnumber, massbound, massfluid, data2d (bool), data2dposy, coefh, hswl), ``parameters``
-(key -> typed value, defaults applied), ``domain`` ((posmin xyz), (posmax xyz)), ``counts`` and ``mkblocks`` (as
-:mod:`sphcli.io.partio`), ``root`` (the lxml root, for ``<special>``, ``<motion>``...).
+Every section the run needs is typed here, parsed by the same functions as the ``*_Def.xml`` (so a resolved case
+edited by hand is checked as the original was, its errors naming ``OUT/Case.xml``): ``constants``
+(:class:`~sphcli.casedef.constantsdef.CaseConstants`, the one source of the constants: the run does not read them
+from the particle file), ``parameters`` (key -> typed value, defaults applied), ``domain`` ((posmin xyz), (posmax
+xyz)), ``counts`` and ``mkblocks`` (as :mod:`sphcli.io.partio`), ``mkconfig`` (the mk mapping,
+:class:`~sphcli.casedef.mk.MkConfig`), ``motion`` (:class:`~sphcli.casedef.wavepaddles.MotionDef`),
+``wavepaddles`` (:class:`~sphcli.casedef.wavepaddles.WavePaddles`) and ``gauges``
+(:class:`~sphcli.casedef.gauges.GaugesSpec` or None). gencase builds the same object in memory before it writes
+anything, to check the case against its particles (:func:`sphcli.run.motion.check_motion`).
 
 It also reads a processed case XML written by DualSPHysics's GenCase (``cs0`` then follows from B, gamma and rhop0,
-and the domain from the particles when ``<execution><domain>`` is absent).
+and the domain from the particles when ``<execution><domain>`` is absent). ``<motion>`` files (mvfile) are looked
+for beside the resolved case, then in the working folder.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from sphcli.errors import UserError
 from sphcli.io.partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, MkBlock
+from sphcli.casedef.constantsdef import CaseConstants
+from sphcli.casedef.gauges import GaugesSpec, parse_gauges
+from sphcli.casedef.mk import MkConfig, refmotion_order
 from sphcli.casedef.parameters import parse_parameters
+from sphcli.casedef.wavepaddles import MotionDef, WavePaddles, parse_motion, parse_wavepaddles
 from sphcli.casedef.xmlutil import Ctx, children, parse_xml
 
 _BLOCK_TYPES = {"fixed": TYPE_FIXED, "moving": TYPE_MOVING, "floating": TYPE_FLOATING, "fluid": TYPE_FLUID}
@@ -27,20 +37,23 @@ class ResolvedCase:
     name: str
     xml_path: Path
     particles_path: Path
-    constants: dict
+    constants: CaseConstants
     parameters: dict
     domain: tuple
     counts: dict
     mkblocks: list
-    root: object
+    mkconfig: MkConfig = field(default_factory=MkConfig)
+    motion: MotionDef = field(default_factory=MotionDef)
+    wavepaddles: WavePaddles = field(default_factory=WavePaddles)
+    gauges: GaugesSpec | None = None
 
-    @property
-    def special(self):
-        return self.root.find("execution/special")
+    def bound_blocks(self) -> dict:
+        """Boundary mk blocks by mkbound."""
+        return self.mkconfig.bound_blocks(self.mkblocks)
 
-    @property
-    def motion(self):
-        return self.root.find("casedef/motion")
+    def moving_order(self) -> list[int]:
+        """The mkbounds of the ``<motion>`` objects in refmotion (object index) order."""
+        return refmotion_order(o.ref for o in self.motion.objects)
 
 
 def _is_gencase_output(xml: Path) -> bool:
@@ -98,8 +111,9 @@ def load_resolved_case(outdir_or_xml) -> ResolvedCase:
     gabs = math.sqrt(sum(x * x for x in c["gravity"]))
     coefsound = val("coefsound", 20.0)
     c["hswl"] = val("hswl", (c["cs0"] / coefsound) ** 2 / gabs if gabs else None)
+    constants = CaseConstants(**c)
 
-    params, dspec, _ = parse_parameters(ex.find("parameters"), ctx, require=True)
+    params, dspec = parse_parameters(ex.find("parameters"), ctx, require=True)
 
     mkblocks = []
     for b in children(parts):
@@ -119,6 +133,21 @@ def load_resolved_case(outdir_or_xml) -> ResolvedCase:
         from sphcli.io.partio import read_particles
         pos = read_particles(h5).pos
         domain = dspec.resolve(tuple(map(float, pos.min(0))), tuple(map(float, pos.max(0))))
+
+    casedef = ctx.child(root, "casedef")
+    special = ctx.child(ex, "special")
     name = xml_path.name[:-4]
-    return ResolvedCase(name=name, xml_path=xml_path, particles_path=h5, constants=c, parameters=params,
-                        domain=domain, counts=counts, mkblocks=mkblocks, root=root)
+    return ResolvedCase(name=name, xml_path=xml_path, particles_path=h5, constants=constants, parameters=params,
+                        domain=domain, counts=counts, mkblocks=mkblocks, mkconfig=_mkconfig(root, parts, ctx),
+                        motion=parse_motion(casedef, ctx, base_dir=[xml_path.parent, Path.cwd()]),
+                        wavepaddles=parse_wavepaddles(ex, ctx, gravity=constants.gravity_abs or 9.81),
+                        gauges=parse_gauges(special, ctx))
+
+
+def _mkconfig(root, parts, ctx: Ctx) -> MkConfig:
+    """The mk mapping: fluidcount from ``<particles mkboundfirst>`` (GenCase writes fluidcount + 1), else from the
+    copied ``<casedef><mkconfig>``, else DualSPHysics's default."""
+    e = root.find("casedef/mkconfig")
+    base = MkConfig() if e is None else MkConfig(ctx.int_attr(e, "boundcount", 240), ctx.int_attr(e, "fluidcount", 9))
+    first = ctx.int_attr(parts, "mkboundfirst")
+    return base if first is None else MkConfig(base.boundcount, first - 1)

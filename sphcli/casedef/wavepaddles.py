@@ -2,8 +2,10 @@
 
 The numerics live in :mod:`solver.waves`; this module only reads XML, applies DualSPHysics's defaults, validates, and
 builds the solver-side objects (:meth:`PistonConfig.motion`, :meth:`PistonConfig.awas_controller`,
-:meth:`ObjMotion.chain`). Every mistake raises :class:`sphcli.errors.CaseError` with the file, the element's
-source line and its tag.
+:meth:`ObjMotion.chain`). It reads through the case model's :class:`~sphcli.casedef.xmlutil.Ctx` (``#expr`` values
+with the case's ``newvarcte``, finite numbers), so every mistake raises :class:`sphcli.errors.CaseError` with the
+file, the element's source line and its tag: the ``*_Def.xml`` at ``sph gencase`` (:class:`sphcli.casedef.CaseDef`),
+the resolved case at ``sph run`` (:class:`sphcli.casedef.ResolvedCase`).
 
 DualSPHysics writes each setting as a child element with a ``value`` attribute::
 
@@ -28,7 +30,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -38,9 +39,8 @@ from solver.waves.motion import MotionChain, MotionError, Segment
 from solver.waves.piston import PistonMotion
 
 from sphcli.errors import CaseError, NotSupportedError
+from sphcli.casedef.xmlutil import Ctx, children
 
-#: number(elem, attr, text) -> float; pass the case model's ``Ctx.number`` to get ``#expr`` values.
-NumberFn = Callable[[object, str, str], float]
 
 PISTON_KEYS = ("mkbound", "start", "duration", "depth", "pistondir", "waveorder", "waveheight", "waveperiod",
                "gainstroke", "phase", "ramp", "savemotion", "awas_zsurf")
@@ -50,79 +50,6 @@ PADDLE_NOT_SUPPORTED = ("flap", "piston_spectrum", "flap_spectrum", "piston_soli
 MOTION_TYPES = ("mvnull", "wait", "mvrect", "mvrectace", "mvrectsinu", "mvfile")
 MOTION_NOT_SUPPORTED = ("mvrot", "mvrotace", "mvrotsinu", "mvcirsinu", "mvpendulum", "mvrectfile", "mvrotfile",
                         "mvpredef", "mvfiledeg", "mvnullrot")
-
-
-# ---------------------------------------------------------------------------------------------------------------------
-# small XML helpers (self-contained so the solver-side dataclasses do not depend on the case model)
-# ---------------------------------------------------------------------------------------------------------------------
-def _active(elem) -> bool:
-    return isinstance(elem.tag, str) and not elem.tag.startswith("_")
-
-
-def _kids(elem, tag=None):
-    return [c for c in elem if _active(c) and (tag is None or c.tag == tag)]
-
-
-class _Reader:
-    def __init__(self, file, number: NumberFn | None):
-        self.file = None if file is None else str(file)
-        self._number = number
-
-    def error(self, elem, msg, cls=CaseError):
-        tag = elem.tag if elem is not None and isinstance(elem.tag, str) else None
-        return cls(msg, file=self.file, line=getattr(elem, "sourceline", None), element=tag)
-
-    def num(self, elem, attr, text) -> float:
-        if self._number is not None:
-            return float(self._number(elem, attr, text))
-        t = text.strip()
-        if t.startswith("#"):
-            raise self.error(elem, f"{attr}=\"{text}\": #expressions need the case's constants (newvarcte)")
-        try:
-            v = float(t)
-        except ValueError:
-            raise self.error(elem, f"{attr}=\"{text}\" is not a number") from None
-        if not np.isfinite(v):
-            raise self.error(elem, f"{attr}=\"{text}\" is not a finite number")
-        return v
-
-    def attr(self, elem, attr, default=None, required=False):
-        text = elem.get(attr)
-        if text is None:
-            if required:
-                raise self.error(elem, f"missing attribute {attr!r}")
-            return default
-        return self.num(elem, attr, text)
-
-    def intattr(self, elem, attr, default=None, required=False):
-        v = self.attr(elem, attr, default, required)
-        if v is None:
-            return None
-        if float(v) != int(v):
-            raise self.error(elem, f"{attr}=\"{elem.get(attr)}\" must be an integer")
-        return int(v)
-
-    def point(self, elem):
-        return tuple(self.attr(elem, a, 0.0) for a in ("x", "y", "z"))
-
-    def setting(self, parent, key, attr="value", default=None, required=False, kind=float):
-        """A setting given as child <key value=.../> or as attribute key=... of parent (one or the other).
-        Returns (value, element it came from)."""
-        kids = _kids(parent, key)
-        if len(kids) > 1:
-            raise self.error(kids[1], f"<{key}> given more than once in <{parent.tag}>")
-        if kids and parent.get(key) is not None:
-            raise self.error(kids[0], f"{key} given both as <{key}> and as an attribute of <{parent.tag}>")
-        if kids:
-            e = kids[0]
-            v = self.intattr(e, attr, None, required) if kind is int else self.attr(e, attr, None, required)
-            return (default if v is None else v), e
-        if parent.get(key) is not None:
-            v = self.intattr(parent, key) if kind is int else self.attr(parent, key)
-            return v, parent
-        if required:
-            raise self.error(parent, f"missing <{key} {attr}=...> in <{parent.tag}>")
-        return default, parent
 
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -222,166 +149,166 @@ class WavePaddles:
         return {p.mkbound: p for p in self.pistons}
 
 
-def _parse_awas(elem, r: _Reader, piston: PistonConfig) -> AwasZsurfConfig:
-    for c in _kids(elem):
+def _parse_awas(elem, ctx: Ctx, piston: PistonConfig) -> AwasZsurfConfig:
+    for c in children(elem):
         if c.tag not in AWAS_KEYS:
-            raise r.error(c, f"unknown element <{c.tag}> in <awas_zsurf>; expected one of {', '.join(AWAS_KEYS)}")
-    swl, _ = r.setting(elem, "swl", required=True)
-    gaugey, _ = r.setting(elem, "gaugey", required=True)
-    startawas, e_start = r.setting(elem, "startawas")
-    elevation, e_el = r.setting(elem, "elevation", default=2, kind=int)
+            raise ctx.error(c, f"unknown element <{c.tag}> in <awas_zsurf>; expected one of {', '.join(AWAS_KEYS)}")
+    swl, _ = ctx.setting(elem, "swl", required=True)
+    gaugey, _ = ctx.setting(elem, "gaugey", required=True)
+    startawas, e_start = ctx.setting(elem, "startawas")
+    elevation, e_el = ctx.setting(elem, "elevation", default=2, kind=int)
     if elevation not in (1, 2):
-        raise r.error(e_el, f"elevation order must be 1 or 2, not {elevation}")
-    gx = _kids(elem, "gaugex")
+        raise ctx.error(e_el, f"elevation order must be 1 or 2, not {elevation}")
+    gx = children(elem, "gaugex")
     gaugex = gaugex_h = gaugex_dp = None
     if len(gx) > 1:
-        raise r.error(gx[1], "<gaugex> given more than once")
+        raise ctx.error(gx[1], "<gaugex> given more than once")
     if gx:
         g = gx[0]
-        gaugex, gaugex_h, gaugex_dp = r.attr(g, "value"), r.attr(g, "valueh"), r.attr(g, "valuedp")
+        gaugex, gaugex_h, gaugex_dp = ctx.float_attr(g, "value"), ctx.float_attr(g, "valueh"), ctx.float_attr(g, "valuedp")
         given = sum(v is not None for v in (gaugex, gaugex_h, gaugex_dp))
         if given > 1:
-            raise r.error(g, "gaugex must be given only once (value, valueh or valuedp)")
+            raise ctx.error(g, "gaugex must be given only once (value, valueh or valuedp)")
         if given == 0:
-            raise r.error(g, "gaugex needs value, valueh or valuedp")
+            raise ctx.error(g, "gaugex needs value, valueh or valuedp")
         if any(v is not None and v < 0 for v in (gaugex, gaugex_h, gaugex_dp)):
-            raise r.error(g, "gaugex must not be negative (the gauge is in front of the paddle)")
-    gaugezmin, _ = r.setting(elem, "gaugezmin")
-    gaugezmax, e_zmax = r.setting(elem, "gaugezmax")
+            raise ctx.error(g, "gaugex must not be negative (the gauge is in front of the paddle)")
+    gaugezmin, _ = ctx.setting(elem, "gaugezmin")
+    gaugezmax, e_zmax = ctx.setting(elem, "gaugezmax")
     if gaugezmin is not None and gaugezmax is not None and gaugezmax <= gaugezmin:
-        raise r.error(e_zmax, f"gaugezmax ({gaugezmax:g}) must be above gaugezmin ({gaugezmin:g})")
-    gaugedp, e_gdp = r.setting(elem, "gaugedp", default=0.1)
+        raise ctx.error(e_zmax, f"gaugezmax ({gaugezmax:g}) must be above gaugezmin ({gaugezmin:g})")
+    gaugedp, e_gdp = ctx.setting(elem, "gaugedp", default=0.1)
     if gaugedp <= 0:
-        raise r.error(e_gdp, "gaugedp must be positive")
-    coefmasslimit, e_cm = r.setting(elem, "coefmasslimit")
+        raise ctx.error(e_gdp, "gaugedp must be positive")
+    coefmasslimit, e_cm = ctx.setting(elem, "coefmasslimit")
     if coefmasslimit is not None and not (0 < coefmasslimit < 1):
-        raise r.error(e_cm, "coefmasslimit must be between 0 and 1 (a fraction of the particle mass)")
-    savedata, e_sd = r.setting(elem, "savedata", default=0, kind=int)
+        raise ctx.error(e_cm, "coefmasslimit must be between 0 and 1 (a fraction of the particle mass)")
+    savedata, e_sd = ctx.setting(elem, "savedata", default=0, kind=int)
     if savedata not in (0, 1, 2, 3):
-        raise r.error(e_sd, "savedata must be 0, 1, 2 or 3")
-    limitace, e_la = r.setting(elem, "limitace", default=2.0)
+        raise ctx.error(e_sd, "savedata must be 0, 1, 2 or 3")
+    limitace, e_la = ctx.setting(elem, "limitace", default=2.0)
     if limitace < 0:
-        raise r.error(e_la, "limitace must not be negative (0 disables the limit)")
+        raise ctx.error(e_la, "limitace must not be negative (0 disables the limit)")
     coefstroke = coefperiod = 0.0
     powerfunc = 1.0
-    corr = _kids(elem, "correction")
+    corr = children(elem, "correction")
     if corr:
         c = corr[0]
-        coefstroke = r.attr(c, "coefstroke", 0.0)
-        coefperiod = r.attr(c, "coefperiod", 0.0)
-        powerfunc = r.attr(c, "powerfunc", 1.0)
+        coefstroke = ctx.float_attr(c, "coefstroke", 0.0)
+        coefperiod = ctx.float_attr(c, "coefperiod", 0.0)
+        powerfunc = ctx.float_attr(c, "powerfunc", 1.0)
         if powerfunc < 1:
-            raise r.error(c, "powerfunc must not be lower than 1")
+            raise ctx.error(c, "powerfunc must not be lower than 1")
         if coefstroke or coefperiod:
             if coefstroke < 1:
-                raise r.error(c, "coefstroke must be at least 1 (times the paddle amplitude)")
+                raise ctx.error(c, "coefstroke must be at least 1 (times the paddle amplitude)")
             if coefperiod <= 0:
-                raise r.error(c, "coefperiod must be positive (times the wave period)")
+                raise ctx.error(c, "coefperiod must be positive (times the wave period)")
     if abs(piston.pistondir[0] - 1) > 1e-12 or piston.pistondir[1] or piston.pistondir[2]:
-        raise r.error(elem, "AWAS can only be used with a piston moving in +x (pistondir 1 0 0)")
+        raise ctx.error(elem, "AWAS can only be used with a piston moving in +x (pistondir 1 0 0)")
     t_ramp_end = piston.start + piston.ramp * piston.waveperiod
     if startawas is not None and startawas < t_ramp_end - 1e-12:
-        raise r.error(e_start, f"startawas = {startawas:g} s is before the end of the wave ramp "
+        raise ctx.error(e_start, f"startawas = {startawas:g} s is before the end of the wave ramp "
                                f"(start + ramp*T = {t_ramp_end:g} s)")
     return AwasZsurfConfig(swl=swl, gaugey=gaugey, startawas=startawas, elevation=elevation, gaugex=gaugex,
                            gaugex_h=gaugex_h, gaugex_dp=gaugex_dp, gaugezmin=gaugezmin, gaugezmax=gaugezmax,
                            gaugedp=gaugedp, coefmasslimit=coefmasslimit, savedata=savedata, limitace=limitace,
-                           coefstroke=coefstroke, coefperiod=coefperiod, powerfunc=powerfunc, file=r.file,
+                           coefstroke=coefstroke, coefperiod=coefperiod, powerfunc=powerfunc, file=ctx.file,
                            line=elem.sourceline)
 
 
-def parse_piston(elem, *, file=None, number: NumberFn | None = None, gravity: float = theory.G) -> PistonConfig:
+def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> PistonConfig:
     """One ``<piston>`` element -> :class:`PistonConfig` (validated: the paddle must be able to make the wave)."""
-    r = _Reader(file, number)
-    for c in _kids(elem):
+    ctx = ctx or Ctx()
+    for c in children(elem):
         if c.tag not in PISTON_KEYS:
-            raise r.error(c, f"unknown element <{c.tag}> in <piston>; expected one of {', '.join(PISTON_KEYS)}")
-    mkbound, e_mk = r.setting(elem, "mkbound", required=True, kind=int)
+            raise ctx.error(c, f"unknown element <{c.tag}> in <piston>; expected one of {', '.join(PISTON_KEYS)}")
+    mkbound, e_mk = ctx.setting(elem, "mkbound", required=True, kind=int)
     if mkbound < 0:
-        raise r.error(e_mk, "mkbound must not be negative")
-    depth, e_depth = r.setting(elem, "depth", required=True)
-    H, e_H = r.setting(elem, "waveheight", required=True)
-    T, e_T = r.setting(elem, "waveperiod", required=True)
-    start, e_start = r.setting(elem, "start", default=0.0)
-    duration, e_dur = r.setting(elem, "duration", default=0.0)
-    order, e_ord = r.setting(elem, "waveorder", default=1, kind=int)
-    gain, e_gain = r.setting(elem, "gainstroke", default=1.0)
-    phase, _ = r.setting(elem, "phase", default=0.0)
-    ramp, e_ramp = r.setting(elem, "ramp", default=0.0)
+        raise ctx.error(e_mk, "mkbound must not be negative")
+    depth, e_depth = ctx.setting(elem, "depth", required=True)
+    H, e_H = ctx.setting(elem, "waveheight", required=True)
+    T, e_T = ctx.setting(elem, "waveperiod", required=True)
+    start, e_start = ctx.setting(elem, "start", default=0.0)
+    duration, e_dur = ctx.setting(elem, "duration", default=0.0)
+    order, e_ord = ctx.setting(elem, "waveorder", default=1, kind=int)
+    gain, e_gain = ctx.setting(elem, "gainstroke", default=1.0)
+    phase, _ = ctx.setting(elem, "phase", default=0.0)
+    ramp, e_ramp = ctx.setting(elem, "ramp", default=0.0)
     for v, e, name in ((depth, e_depth, "depth"), (H, e_H, "waveheight"), (T, e_T, "waveperiod"),
                        (gain, e_gain, "gainstroke")):
         if not v > 0:
-            raise r.error(e, f"{name} must be positive, got {v:g}")
+            raise ctx.error(e, f"{name} must be positive, got {v:g}")
     for v, e, name in ((start, e_start, "start"), (duration, e_dur, "duration"), (ramp, e_ramp, "ramp")):
         if v < 0:
-            raise r.error(e, f"{name} must not be negative, got {v:g}")
+            raise ctx.error(e, f"{name} must not be negative, got {v:g}")
     if order not in (1, 2):
-        raise r.error(e_ord, f"waveorder must be 1 or 2, not {order}")
+        raise ctx.error(e_ord, f"waveorder must be 1 or 2, not {order}")
     pdir = (1.0, 0.0, 0.0)
-    pd = _kids(elem, "pistondir")
+    pd = children(elem, "pistondir")
     if pd:
-        pdir = r.point(pd[0])
+        pdir = ctx.point(pd[0])
         if not np.linalg.norm(pdir) > 0:
-            raise r.error(pd[0], "pistondir must be a non-zero vector")
+            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
         n = float(np.linalg.norm(pdir))
         pdir = tuple(float(c) / n for c in pdir)
     if not gravity > 0:
-        raise r.error(elem, "gravity must point down (|g| > 0) to generate waves")
+        raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
     # a wave the paddle can make: it must not break at the paddle
     k = theory.wave_number(T, depth, gravity)
     L = 2 * np.pi / k
     hmax = float(theory.miche_hmax(L, k * depth))
     if H > hmax:
-        raise r.error(e_H, f"waveheight {H:g} m cannot be generated: above the Miche breaking limit "
+        raise ctx.error(e_H, f"waveheight {H:g} m cannot be generated: above the Miche breaking limit "
                            f"0.142 L tanh(kh) = {hmax:.4g} m for T = {T:g} s in {depth:g} m of water (L = {L:.4g} m)")
     if H / depth > 0.78:
-        raise r.error(e_H, f"waveheight {H:g} m cannot be generated in {depth:g} m of water: H/h = "
+        raise ctx.error(e_H, f"waveheight {H:g} m cannot be generated in {depth:g} m of water: H/h = "
                            f"{H / depth:.3g} exceeds the depth-limited breaking ratio 0.78")
     savemotion = None
-    sm = _kids(elem, "savemotion")
+    sm = children(elem, "savemotion")
     if sm:
-        savemotion = {k2: r.num(sm[0], k2, v) for k2, v in sm[0].attrib.items() if k2 != "comment"}
+        savemotion = {k2: ctx.number(sm[0], k2, v) for k2, v in sm[0].attrib.items() if k2 != "comment"}
     cfg = PistonConfig(mkbound=mkbound, depth=depth, waveheight=H, waveperiod=T, start=start, duration=duration,
                        pistondir=pdir, waveorder=order, gainstroke=gain, phase=phase, ramp=ramp,
-                       savemotion=savemotion, gravity=float(gravity), file=r.file, line=elem.sourceline)
-    aw = _kids(elem, "awas_zsurf")
+                       savemotion=savemotion, gravity=float(gravity), file=ctx.file, line=elem.sourceline)
+    aw = children(elem, "awas_zsurf")
     if len(aw) > 1:
-        raise r.error(aw[1], "<awas_zsurf> given more than once")
+        raise ctx.error(aw[1], "<awas_zsurf> given more than once")
     if aw:
-        cfg.awas = _parse_awas(aw[0], r, cfg)
+        cfg.awas = _parse_awas(aw[0], ctx, cfg)
     return cfg
 
 
-def parse_wavepaddles(elem, *, file=None, number: NumberFn | None = None, gravity: float = theory.G) -> WavePaddles:
+def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> WavePaddles:
     """``<wavepaddles>`` -> :class:`WavePaddles`. ``elem`` may be <wavepaddles>, <special> or <execution>
     (None -> no paddles). Unsupported generators (flap, spectra, solitary) raise NotSupportedError."""
     if elem is None:
         return WavePaddles()
-    r = _Reader(file, number)
+    ctx = ctx or Ctx()
     if elem.tag in ("execution", "special"):
         if elem.tag == "execution":
-            sp = _kids(elem, "special")
+            sp = children(elem, "special")
             if not sp:
                 return WavePaddles()
             elem = sp[0]
-        wp = _kids(elem, "wavepaddles")
+        wp = children(elem, "wavepaddles")
         if not wp:
             return WavePaddles()
         elem = wp[0]
     out = WavePaddles()
     seen = {}
-    for c in _kids(elem):
+    for c in children(elem):
         if c.tag == "piston":
-            p = parse_piston(c, file=file, number=number, gravity=gravity)
+            p = parse_piston(c, ctx, gravity=gravity)
             if p.mkbound in seen:
-                raise r.error(c, f"mkbound {p.mkbound} already has a wave paddle (line {seen[p.mkbound]})")
+                raise ctx.error(c, f"mkbound {p.mkbound} already has a wave paddle (line {seen[p.mkbound]})")
             seen[p.mkbound] = c.sourceline
             out.pistons.append(p)
         elif c.tag in PADDLE_NOT_SUPPORTED:
-            raise r.error(c, f"<{c.tag}> wave generation is not supported yet (only regular <piston>)",
+            raise ctx.error(c, f"<{c.tag}> wave generation is not supported yet (only regular <piston>)",
                           NotSupportedError)
         else:
-            raise r.error(c, f"unknown wave paddle <{c.tag}>; expected <piston>")
+            raise ctx.error(c, f"unknown wave paddle <{c.tag}>; expected <piston>")
     return out
 
 
@@ -493,24 +420,30 @@ def read_motion_file(path, fields: int | None, col_t: int, cols: dict, *, xml_fi
     return t, np.asarray(disp, dtype=float)
 
 
-def _parse_segment(e, r: _Reader, base_dir: Path) -> Segment:
+def _find_file(name: str, base_dirs) -> Path:
+    """The first of base_dir / name that exists (the first candidate when none does, for the message)."""
+    cands = [Path(d) / name for d in base_dirs]
+    return next((p for p in cands if p.is_file()), cands[0])
+
+
+def _parse_segment(e, ctx: Ctx, base_dirs) -> Segment:
     kind = e.tag
-    sid = r.intattr(e, "id", required=True)
-    duration = r.attr(e, "duration")
-    nxt = r.intattr(e, "next")
+    sid = ctx.int_attr(e, "id", required=True)
+    duration = ctx.float_attr(e, "duration")
+    nxt = ctx.int_attr(e, "next")
     if duration is not None and duration < 0:
-        raise r.error(e, "duration must not be negative")
+        raise ctx.error(e, "duration must not be negative")
     if nxt is not None and duration is None and kind != "mvnull":
-        raise r.error(e, f"next=\"{nxt}\" needs a duration")
+        raise ctx.error(e, f"next=\"{nxt}\" needs a duration")
     kw = {}
 
     def vec(tag, required=False):
-        k = _kids(e, tag)
+        k = children(e, tag)
         if not k:
             if required:
-                raise r.error(e, f"missing <{tag} x= y= z=> in <{kind}>")
+                raise ctx.error(e, f"missing <{tag} x= y= z=> in <{kind}>")
             return np.zeros(3)
-        return np.array(r.point(k[0]))
+        return np.array(ctx.point(k[0]))
 
     if kind == "mvrect":
         kw["vel"] = vec("vel", required=True)
@@ -520,91 +453,91 @@ def _parse_segment(e, r: _Reader, base_dir: Path) -> Segment:
     elif kind == "mvrectsinu":
         units = (e.get("anglesunits") or "degrees").strip().lower()
         if units not in ("degrees", "radians"):
-            raise r.error(e, f"anglesunits=\"{units}\" must be degrees or radians")
+            raise ctx.error(e, f"anglesunits=\"{units}\" must be degrees or radians")
         kw["freq"] = vec("freq", required=True)
         kw["ampl"] = vec("ampl", required=True)
         ph = vec("phase")
         kw["phase"] = np.deg2rad(ph) if units == "degrees" else ph
         if np.any(kw["freq"] < 0):
-            raise r.error(e, "freq must not be negative")
+            raise ctx.error(e, "freq must not be negative")
     elif kind == "mvfile":
-        f = _kids(e, "file")
+        f = children(e, "file")
         if not f:
-            raise r.error(e, "missing <file name=...> in <mvfile>")
+            raise ctx.error(e, "missing <file name=...> in <mvfile>")
         fe = f[0]
         name = fe.get("name")
         if not name:
-            raise r.error(fe, "missing attribute 'name'")
-        fields = r.intattr(fe, "fields")
-        col_t = r.intattr(fe, "fieldtime", 0)
-        cols = {a: r.intattr(fe, f"field{a}") for a in "xyz" if fe.get(f"field{a}") is not None}
+            raise ctx.error(fe, "missing attribute 'name'")
+        fields = ctx.int_attr(fe, "fields")
+        col_t = ctx.int_attr(fe, "fieldtime", 0)
+        cols = {a: ctx.int_attr(fe, f"field{a}") for a in "xyz" if fe.get(f"field{a}") is not None}
         if not cols:
-            raise r.error(fe, "give at least one of fieldx, fieldy, fieldz (column numbers from 0)")
-        kw["times"], kw["disp"] = read_motion_file(base_dir / name, fields, col_t, cols, xml_file=r.file, elem=fe)
+            raise ctx.error(fe, "give at least one of fieldx, fieldy, fieldz (column numbers from 0)")
+        kw["times"], kw["disp"] = read_motion_file(_find_file(name, base_dirs), fields, col_t, cols, xml_file=ctx.file, elem=fe)
     try:
         return Segment(id=sid, kind=kind, duration=duration, next=nxt, **kw)
     except MotionError as exc:
-        raise r.error(e, str(exc)) from None
+        raise ctx.error(e, str(exc)) from None
 
 
-def parse_motion(elem, *, file=None, number: NumberFn | None = None, base_dir=None) -> MotionDef:
+def parse_motion(elem, ctx: Ctx | None = None, *, base_dir=None) -> MotionDef:
     """``<motion>`` (or <casedef> holding it; None -> empty) -> :class:`MotionDef`. mvfile paths are relative to
-    base_dir (default: the case file's folder)."""
+    base_dir (default: the case file's folder), which may also be a list of folders tried in order."""
     if elem is None:
         return MotionDef()
-    r = _Reader(file, number)
+    ctx = ctx or Ctx()
     if elem.tag == "casedef":
-        m = _kids(elem, "motion")
+        m = children(elem, "motion")
         if not m:
             return MotionDef()
         elem = m[0]
     if base_dir is None:
-        base_dir = Path(file).parent if file else Path(".")
-    base_dir = Path(base_dir)
+        base_dir = Path(ctx.file).parent if ctx.file else Path(".")
+    base_dirs = [base_dir] if isinstance(base_dir, (str, Path)) else list(base_dir)
     out = MotionDef()
     seen = {}
-    for obj in _kids(elem):
+    for obj in children(elem):
         if obj.tag == "objvirt":
-            raise r.error(obj, "<objvirt> (hierarchical motion) is not supported yet", NotSupportedError)
+            raise ctx.error(obj, "<objvirt> (hierarchical motion) is not supported yet", NotSupportedError)
         if obj.tag != "objreal":
-            raise r.error(obj, f"unknown element <{obj.tag}> in <motion>; expected <objreal ref=...>")
-        ref = r.intattr(obj, "ref", required=True)
+            raise ctx.error(obj, f"unknown element <{obj.tag}> in <motion>; expected <objreal ref=...>")
+        ref = ctx.int_attr(obj, "ref", required=True)
         if ref in seen:
-            raise r.error(obj, f"objreal ref={ref} already defined at line {seen[ref]}")
+            raise ctx.error(obj, f"objreal ref={ref} already defined at line {seen[ref]}")
         seen[ref] = obj.sourceline
-        begins = _kids(obj, "begin")
+        begins = children(obj, "begin")
         if not begins:
-            raise r.error(obj, "missing <begin mov=... start=...> in <objreal>")
+            raise ctx.error(obj, "missing <begin mov=... start=...> in <objreal>")
         if len(begins) > 1:
-            raise r.error(begins[1], "only one <begin> per <objreal> is supported", NotSupportedError)
+            raise ctx.error(begins[1], "only one <begin> per <objreal> is supported", NotSupportedError)
         b = begins[0]
-        mov = r.intattr(b, "mov", required=True)
-        start = r.attr(b, "start", 0.0)
-        finish = r.attr(b, "finish")
+        mov = ctx.int_attr(b, "mov", required=True)
+        start = ctx.float_attr(b, "start", 0.0)
+        finish = ctx.float_attr(b, "finish")
         if start < 0:
-            raise r.error(b, "start must not be negative")
+            raise ctx.error(b, "start must not be negative")
         if finish is not None and finish <= start:
-            raise r.error(b, f"finish ({finish:g}) must be after start ({start:g})")
+            raise ctx.error(b, f"finish ({finish:g}) must be after start ({start:g})")
         segs, lines = [], {}
-        for e in _kids(obj):
+        for e in children(obj):
             if e.tag == "begin":
                 continue
             if e.tag in MOTION_NOT_SUPPORTED:
-                raise r.error(e, f"motion type <{e.tag}> is not supported yet (supported: "
+                raise ctx.error(e, f"motion type <{e.tag}> is not supported yet (supported: "
                                  f"{', '.join(MOTION_TYPES)})", NotSupportedError)
             if e.tag not in MOTION_TYPES:
-                raise r.error(e, f"unknown motion type <{e.tag}>; expected one of {', '.join(MOTION_TYPES)}")
-            seg = _parse_segment(e, r, base_dir)
+                raise ctx.error(e, f"unknown motion type <{e.tag}>; expected one of {', '.join(MOTION_TYPES)}")
+            seg = _parse_segment(e, ctx, base_dirs)
             if seg.id in lines:
-                raise r.error(e, f"motion id {seg.id} already defined at line {lines[seg.id]}")
+                raise ctx.error(e, f"motion id {seg.id} already defined at line {lines[seg.id]}")
             lines[seg.id] = e.sourceline
             segs.append(seg)
         ids = {s.id for s in segs}
         if mov not in ids:
-            raise r.error(b, f"begin mov=\"{mov}\" names no motion in this <objreal>")
-        for e, s in zip([e for e in _kids(obj) if e.tag != "begin"], segs):
+            raise ctx.error(b, f"begin mov=\"{mov}\" names no motion in this <objreal>")
+        for e, s in zip([e for e in children(obj) if e.tag != "begin"], segs):
             if s.next is not None and s.next not in ids:
-                raise r.error(e, f"next=\"{s.next}\" names no motion in this <objreal>")
+                raise ctx.error(e, f"next=\"{s.next}\" names no motion in this <objreal>")
         out.objects.append(ObjMotion(ref=ref, begin_id=mov, start=start, finish=finish, segments=segs,
-                                     file=r.file, line=obj.sourceline))
+                                     file=ctx.file, line=obj.sourceline))
     return out

@@ -7,6 +7,7 @@ out (``<_hdp value="2"/>``) is applied by :func:`children`.
 from __future__ import annotations
 
 import difflib
+import math
 from pathlib import Path
 
 from lxml import etree
@@ -56,10 +57,12 @@ def nearest(name: str, known) -> str:
 
 
 class Ctx:
-    """Context of one case file: its path (for messages) and the ``newvarcte`` constants for ``#expr`` values."""
+    """The one XML reader of the case model: the file's path (for messages; None for an element without a file)
+    and the ``newvarcte`` constants for ``#expr`` values. Every number is finite (nan and inf are refused where
+    they are read, so a mistake never travels on as a NaN)."""
 
-    def __init__(self, file: str, names: dict | None = None):
-        self.file = str(file)
+    def __init__(self, file=None, names: dict | None = None):
+        self.file = None if file is None else str(file)
         self.names: dict[str, float] = dict(names or {})
 
     def error(self, elem, message: str, cls=CaseError):
@@ -72,13 +75,17 @@ class Ctx:
         text = text.strip()
         if text.startswith("#"):
             try:
-                return evaluate(text[1:], self.names)
+                v = evaluate(text[1:], self.names)
             except ExprError as exc:
                 raise self.error(elem, f"{attr}: {exc}") from None
-        try:
-            return float(text)
-        except ValueError:
-            raise self.error(elem, f"{attr}=\"{text}\" is not a number") from None
+        else:
+            try:
+                v = float(text)
+            except ValueError:
+                raise self.error(elem, f"{attr}=\"{text}\" is not a number") from None
+        if not math.isfinite(v):
+            raise self.error(elem, f"{attr}=\"{text}\" is not a finite number")
+        return v
 
     def float_attr(self, elem, attr: str = "value", default=None, required: bool = False):
         text = elem.get(attr)
@@ -110,6 +117,24 @@ class Ctx:
     def point(self, elem, default: float = 0.0) -> tuple[float, float, float]:
         """``x y z`` attributes (a missing coordinate is 0, as in DualSPHysics)."""
         return tuple(self.float_attr(elem, a, default) for a in ("x", "y", "z"))
+
+    def setting(self, parent, key: str, attr: str = "value", default=None, required: bool = False, kind=float):
+        """A DualSPHysics setting given as a child ``<key value=.../>`` or as an attribute ``key=...`` of ``parent``
+        (one or the other, as in ``<piston>``). Returns (value, the element it came from: for messages)."""
+        kids = children(parent, key)
+        if len(kids) > 1:
+            raise self.error(kids[1], f"<{key}> given more than once in <{parent.tag}>")
+        read = self.int_attr if kind is int else self.float_attr
+        if kids and parent.get(key) is not None:
+            raise self.error(kids[0], f"{key} given both as <{key}> and as an attribute of <{parent.tag}>")
+        if kids:
+            v = read(kids[0], attr, None, required)
+            return (default if v is None else v), kids[0]
+        if parent.get(key) is not None:
+            return read(parent, key), parent
+        if required:
+            raise self.error(parent, f"missing <{key} {attr}=...> in <{parent.tag}>")
+        return default, parent
 
     def child(self, elem, tag: str, required: bool = False):
         found = children(elem, tag)

@@ -9,8 +9,9 @@ from __future__ import annotations
 import click
 
 from sphcli.casedef import load_case_def
+from sphcli.casedef.wavepaddles import describe
 from sphcli.gencase.build import gencase
-from sphcli.io.partio import TYPE_FLUID, TYPE_NAMES
+from sphcli.io.partio import TYPE_NAMES
 
 
 def _xyz(p) -> str:
@@ -24,7 +25,7 @@ def gencase_cmd(case_xml: str, outdir: str):
     """Generate the particles of CASE_XML (a DualSPHysics *_Def.xml) into OUTDIR."""
     case = load_case_def(case_xml)
     res = gencase(case, outdir)
-    c, fc = res.constants, case.mkconfig.fluidcount
+    c, mkc = res.constants, case.mkconfig
     echo = click.echo
     echo(f"Case {res.name}: {'2D (y = %g)' % case.definition.data2dposy if c['data2d'] else '3D'}, "
          f"dp = {c['dp']:g} m")
@@ -32,11 +33,11 @@ def gencase_cmd(case_xml: str, outdir: str):
          f"{res.counts['casenmoving']}, floating {res.counts['casenfloat']}, fluid {res.counts['casenfluid']})")
     from sphcli.gencase.shapes import shape_report
     echo("Shapes (mainlist order; kept = particles still owned after later commands):")
-    for line in shape_report(case, fc):
+    for line in shape_report(case, mkc.fluidcount):
         echo(line)
     echo(f"  {'type':<9}{'mk':>5}  {'setmk':<11}{'count':>10}  ids")
     for b in res.mkblocks:
-        setmk = f"mkfluid {b.mk - 1}" if b.type == TYPE_FLUID else f"mkbound {b.mk - fc - 1}"
+        setmk = mkc.label(b.mk)
         echo(f"  {TYPE_NAMES[b.type]:<9}{b.mk:>5}  {setmk:<11}{b.count:>10}  {b.begin}-{b.begin + b.count - 1}")
     hdef = f"hdp {c['hdp']:g}" if c.get("hdp") is not None else f"coefh {c['coefh']:g}"
     echo(f"h = {c['h']:.7g} m ({hdef}), hswl = {c['hswl']:.6g} m, speedsystem = {c['speedsystem']:.6g} m/s")
@@ -48,25 +49,16 @@ def gencase_cmd(case_xml: str, outdir: str):
              ", ".join(f"{k} {v}" for k, v in res.normals.items()))
     echo(f"Particle extent: {_xyz(res.particle_min)} - {_xyz(res.particle_max)}")
     echo(f"Simulation domain: {_xyz(res.domain[0])} - {_xyz(res.domain[1])}")
-    _echo_wave_facts(outdir, echo)
+    # wave paddles: the theory facts (k, L, celerity, stroke, Ursell, Miche/Madsen warnings), as sph run prints
+    # them, from the typed case: a wave the paddle cannot make shows before the run
+    for p in case.wavepaddles.pistons:
+        for line in describe(p).splitlines():
+            echo(line)
+    for w in res.warnings:
+        echo(w)
     echo("Files written:")
     for p in res.files:
         echo(f"  {p}")
-
-
-def _echo_wave_facts(outdir, echo):
-    """Wave paddles: the theory facts (k, L, celerity, stroke, Ursell, Miche/Madsen warnings), as ``sph run``
-    prints them, so a wave the paddle cannot make shows before the run."""
-    from sphcli.casedef import load_resolved_case
-    from sphcli.casedef.xmlutil import Ctx
-    from sphcli.casedef.wavepaddles import describe, parse_wavepaddles
-    case = load_resolved_case(outdir)
-    gabs = float(sum(v * v for v in case.constants["gravity"]) ** 0.5) or 9.81
-    paddles = parse_wavepaddles(case.root.find("execution"), file=str(case.xml_path),
-                                number=Ctx(case.xml_path).number, gravity=gabs)
-    for p in paddles.pistons:
-        for line in describe(p).splitlines():
-            echo(line)
 
 
 COMMANDS = [gencase_cmd]

@@ -26,8 +26,10 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from sphcli.casedef.constantsdef import hydrostatic_density
+from sphcli.casedef.constantsdef import CaseConstants, hydrostatic_density
+from sphcli.casedef.mk import refmotion_order
 from sphcli.casedef.model import CaseDef
+from sphcli.casedef.resolved import ResolvedCase
 from sphcli.errors import CaseError, UserError
 from sphcli.io.atomic import atomic_path
 from sphcli.io.partio import (TYPE_FIXED, TYPE_FLUID, TYPE_MOVING, TYPE_NAMES, MkBlock, PartData, write_particles)
@@ -52,9 +54,22 @@ class GenResult:
     particle_max: tuple = ()
     files: list = field(default_factory=list)
     normals: dict = field(default_factory=dict)     # mDBC only: {normal source: boundary particle count}
+    case: ResolvedCase | None = None                # what sph run will load from xml_path (typed sections of the Def)
+    warnings: list = field(default_factory=list)    # from the checks against the particles
 
-    def mk_to_setmk(self, mk: int, fluidcount: int) -> tuple[str, int]:
-        return ("mkfluid", mk - 1) if mk <= fluidcount else ("mkbound", mk - fluidcount - 1)
+
+@dataclass
+class Built:
+    """Everything gencase writes, in memory (:func:`build`)."""
+    data: PartData
+    constants: dict                 # ConstantsDef.compute
+    mkblocks: list
+    domain: tuple
+    xml: bytes
+    extent: tuple                   # (particle min xyz, particle max xyz)
+    mk: np.ndarray                  # mk per particle (id order)
+    case: ResolvedCase
+    warnings: list
 
 
 def _fmt(v) -> str:
@@ -122,18 +137,16 @@ def _case_xml(case: CaseDef, c: dict, mkblocks, counts, domain, moving_order) ->
     for tag in GENERATED:
         for old in ex.findall(tag):
             ex.remove(old)
-    fc = case.mkconfig.fluidcount
+    mkc = case.mkconfig
     nb = counts["casenp"] - counts["casenfluid"]
     parts = _sub(ex, "particles", np=str(counts["casenp"]), nb=str(nb), nbf=str(counts["casenfixed"]),
-                 mkboundfirst=str(fc + 1), mkfluidfirst="1")
+                 mkboundfirst=str(mkc.mkboundfirst), mkfluidfirst=str(mkc.fluid_mk(0)))
     for b in mkblocks:
-        if b.type == TYPE_FLUID:
-            _sub(parts, "fluid", mkfluid=str(b.mk - 1), mk=str(b.mk), begin=str(b.begin), count=str(b.count))
-        else:
-            attrs = dict(mkbound=str(b.mk - fc - 1), mk=str(b.mk), begin=str(b.begin), count=str(b.count))
-            if b.type == TYPE_MOVING:
-                attrs["refmotion"] = str(moving_order.index(b.mk - fc - 1))
-            _sub(parts, TYPE_NAMES[b.type], **attrs)
+        kind, n = mkc.setmk(b.mk)
+        attrs = {kind: str(n), "mk": str(b.mk), "begin": str(b.begin), "count": str(b.count)}
+        if b.type == TYPE_MOVING:
+            attrs["refmotion"] = str(moving_order.index(n))
+        _sub(parts, TYPE_NAMES[b.type], **attrs)
     ct = _sub(ex, "constants")
     _sub(ct, "data2d", value="true" if c["data2d"] else "false")
     _sub(ct, "data2dposy", value=_fmt(case.definition.data2dposy))
@@ -151,16 +164,18 @@ def _case_xml(case: CaseDef, c: dict, mkblocks, counts, domain, moving_order) ->
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
-def build(case: CaseDef):
-    """Everything gencase writes, in memory: (PartData, constants, mkblocks, domain, xml bytes, extent)."""
+def build(case: CaseDef, outdir=None) -> Built:
+    """Everything gencase writes, in memory, checked: the moving boundaries and wave paddles against the particles
+    (:func:`sphcli.run.motion.check_motion`, the run's own checks) before anything is written."""
     keys, mk = case.node_keys, case.node_mk
     if len(keys) == 0:
         raise CaseError("the mainlist drew no particles", file=str(case.path))
-    fc = case.mkconfig.fluidcount
-    fluid_mk = mk <= fc
+    mkc = case.mkconfig
+    moving_order = refmotion_order(case.moving_mkbounds)
+    fluid_mk = mkc.is_fluid(mk)
     ptype = np.where(fluid_mk, TYPE_FLUID, TYPE_FIXED).astype(np.int32)
-    if case.moving_mkbounds:
-        moving_mk = np.array(sorted(m + fc + 1 for m in case.moving_mkbounds), dtype=np.int32)
+    if moving_order:
+        moving_mk = np.array([mkc.bound_mk(m) for m in moving_order], dtype=np.int32)
         ptype[(~fluid_mk) & np.isin(mk, moving_mk)] = TYPE_MOVING
     order = np.lexsort((keys, mk, ptype))
     keys, mk, ptype = keys[order], mk[order], ptype[order]
@@ -183,20 +198,27 @@ def build(case: CaseDef):
               "casenmoving": int(np.sum(ptype == TYPE_MOVING)), "casenfloat": 0, "casenfluid": int(fluid.sum())}
     pmin, pmax = tuple(map(float, pos.min(0))), tuple(map(float, pos.max(0)))
     domain = case.domain_spec.resolve(pmin, pmax)
-    pconst = {k: c[k] for k in ("dp", "h", "b", "rhop0", "gamma", "massbound", "massfluid")}
-    pconst["data2d"] = int(bool(c["data2d"]))
-    pconst["data2dposy"] = float(case.definition.data2dposy)
+    constants = CaseConstants.from_computed(c, case.definition.data2dposy)
     data = PartData(idp=np.arange(len(mk), dtype=np.uint32), pos=pos, vel=np.zeros((len(mk), 3), np.float32),
-                    rhop=rhop.astype(np.float32), constants=pconst, counts=counts, mkblocks=mkblocks)
+                    rhop=rhop.astype(np.float32), constants=constants.part_attributes(), counts=counts,
+                    mkblocks=mkblocks)
+    # the case as sph run will load it, with the Def's typed sections (errors name the *_Def.xml and its line)
+    outdir = Path(outdir) if outdir is not None else case.path.parent
+    resolved = ResolvedCase(name=case.name, xml_path=outdir / f"{case.name}.xml",
+                            particles_path=outdir / f"{case.name}.h5", constants=constants,
+                            parameters=case.parameters, domain=domain, counts=counts, mkblocks=mkblocks,
+                            mkconfig=mkc, motion=case.motion, wavepaddles=case.wavepaddles, gauges=case.gauges)
+    warnings = []
+    from sphcli.run.motion import check_motion
+    check_motion(resolved, data, log=warnings.append)
     # mDBC (Boundary = 2) only: per-particle normal and interface distance (zeros for the fluid); DBC stores none
     from sphcli.gencase import case_normals as gencase_normals
     if gencase_normals.wants_mdbc(case):
         normal, bdist, how = gencase_normals.compute(case, pos, keys, ~fluid, c)
         data.extra = {"normal": normal, "bdist": bdist}
         data.extra_how = how
-    moving_order = sorted(case.moving_mkbounds)
     xml = _case_xml(case, c, mkblocks, counts, domain, moving_order)
-    return data, c, mkblocks, domain, xml, (pmin, pmax), mk
+    return Built(data, c, mkblocks, domain, xml, (pmin, pmax), mk, resolved, warnings)
 
 
 def _vtk(data: PartData, mk, sel, title) -> bytes:
@@ -221,7 +243,9 @@ def gencase(case_def: CaseDef, outdir) -> GenResult:
     outdir = Path(outdir)
     if outdir.exists() and not outdir.is_dir():
         raise UserError(f"output folder {outdir} exists and is not a folder")
-    data, c, mkblocks, domain, xml, (pmin, pmax), mk = build(case_def)
+    built = build(case_def, outdir)
+    data, c, mkblocks, domain, xml, mk = built.data, built.constants, built.mkblocks, built.domain, built.xml, built.mk
+    pmin, pmax = built.extent
     name = case_def.name
     fluid = data.type == TYPE_FLUID
     if "normal" in data.extra:
@@ -253,4 +277,4 @@ def gencase(case_def: CaseDef, outdir) -> GenResult:
     return GenResult(name=name, outdir=outdir, xml_path=xml_path, particles_path=h5, vtk_paths=list(vtks),
                      data=data, constants=c, counts=data.counts, mkblocks=mkblocks, domain=domain,
                      particle_min=pmin, particle_max=pmax, files=files,
-                     normals=getattr(data, "extra_how", {}))
+                     normals=getattr(data, "extra_how", {}), case=built.case, warnings=built.warnings)

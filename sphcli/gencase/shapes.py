@@ -49,7 +49,7 @@ def shape_report(case, fluidcount: int) -> list[str]:
     lines = []
     for i, p in enumerate(case.draw_shapes):
         mk = p["mk"]
-        who = "void" if mk == 0 else (f"mkfluid {mk - 1}" if mk <= fluidcount else f"mkbound {mk - fluidcount - 1}")
+        who = case.mkconfig.label(mk)
         lines.append(f"  line {p['line']:>4} {p['tag']:<12} {who:<11} drawn {len(p['keys']):>9}  "
                      f"kept {int(kept[i]) if mk else 0:>9}  {_describe(p)}")
     return lines

@@ -2,7 +2,7 @@
 
 The driver's contract::
 
-    g = InRunGauges.from_xml(gauges_element, constants, outdir)   # None when the case has no <gauges>
+    g = InRunGauges.from_spec(case.gauges, constants, outdir)   # None when the case has no <gauges>
     ...each step, after the particles are updated to time t:
     if g is not None and t >= g.next_time():
         g.sample(t, pos, vel, rhop, is_fluid)      # (n,3) float64, (n,3), (n,), (n,) bool; any order
@@ -12,7 +12,8 @@ The driver's contract::
 ``constants`` needs dp, h, massfluid, data2d; optional timeout and timemax (TimeOut / TimeMax: computedt and
 outputdt default to TimeOut as in DualSPHysics; without timeout they default to 0, every call).
 
-XML (DualSPHysics's names): ``<default>`` with computedt value, computetime start end, output value (default false:
+XML (DualSPHysics's names; parsed and checked at ``sph gencase`` by :mod:`sphcli.casedef.gauges`, which gives this
+module typed gauges): ``<default>`` with computedt value, computetime start end, output value (default false:
 as in DualSPHysics, gauges write CSVs only with ``<output value="true"/>``), outputdt value, outputtime start end;
 each gauge may override them. Gauges:
 
@@ -42,37 +43,12 @@ from pathlib import Path
 
 import numpy as np
 
-from sphcli.errors import CaseError, NotSupportedError
+from sphcli.errors import CaseError
 from sphcli.io.atomic import atomic_write_text
 from sphcli.measure.csvio import fmt
 from sphcli.measure.kernel import CellList, kernel_sums
 
 _EPS = 1e-9
-
-
-def _f(el, attr, default=None, what=None):
-    if el is None:
-        return default
-    v = el.get(attr)
-    if v is None:
-        return default
-    try:
-        return float(v)
-    except ValueError:
-        raise CaseError(f"attribute {attr}={v!r} is not a number", element=what or el.tag,
-                        line=getattr(el, "sourceline", None)) from None
-
-
-def _point(el, what):
-    if el is None:
-        raise CaseError("missing point", element=what)
-    return np.array([_f(el, "x", 0.0), _f(el, "y", 0.0), _f(el, "z", 0.0)])
-
-
-def _bool(el, default):
-    if el is None or el.get("value") is None:
-        return default
-    return el.get("value").strip().lower() in ("1", "true", "yes")
 
 
 @dataclass
@@ -85,15 +61,14 @@ class _Timing:
     ostart: float
     oend: float
 
-    @classmethod
-    def parse(cls, el, base: "_Timing"):
-        if el is None:
-            return base
-        ct, ot = el.find("computetime"), el.find("outputtime")
-        return cls(_f(el.find("computedt"), "value", base.computedt), _f(ct, "start", base.cstart),
-                   _f(ct, "end", base.cend), _bool(el.find("output"), base.output),
-                   _f(el.find("outputdt"), "value", base.outputdt), _f(ot, "start", base.ostart),
-                   _f(ot, "end", base.oend))
+    def over(self, spec) -> "_Timing":
+        """This timing with what a :class:`sphcli.casedef.gauges.GaugeTiming` gives (its None fields inherit)."""
+        def pick(v, base):
+            return base if v is None else v
+        return _Timing(pick(spec.computedt, self.computedt), pick(spec.compute_start, self.cstart),
+                       pick(spec.compute_end, self.cend), pick(spec.output, self.output),
+                       pick(spec.outputdt, self.outputdt), pick(spec.output_start, self.ostart),
+                       pick(spec.output_end, self.oend))
 
 
 @dataclass
@@ -162,70 +137,42 @@ class InRunGauges:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def from_xml(cls, gauges_element, constants, outdir):
-        if gauges_element is None:
+    def from_spec(cls, spec, constants, outdir):
+        """The gauges of a :class:`sphcli.casedef.gauges.GaugesSpec` (the case's typed ``<gauges>``; None -> None).
+        ``constants``: a mapping with dp, h, massfluid, data2d and optionally timeout / timemax (the run's)."""
+        if spec is None:
             return None
         c = constants
         for key in ("dp", "h", "massfluid"):
             if key not in c:
                 raise CaseError(f"in-run gauges need the case constant {key!r}", element="gauges")
         dp = float(c["dp"])
-        dim = 2 if bool(c.get("data2d", False)) else 3
+        data2d = bool(c.get("data2d", False))
+        dim = 2 if data2d else 3
         tout = float(c.get("timeout", c.get("TimeOut", 0.0)) or 0.0)
         tmax = float(c.get("timemax", c.get("TimeMax", math.inf)) or math.inf)
-        base = _Timing(tout, 0.0, tmax, False, tout, 0.0, tmax)
-        base = _Timing.parse(gauges_element.find("default"), base)
-        gauges, names = [], set()
-        for el in gauges_element:
-            tag = el.tag if isinstance(el.tag, str) else ""
-            if tag in ("default", "") or tag.startswith("_"):
-                continue
-            name = el.get("name")
-            if not name:
-                raise CaseError("gauge needs a name attribute", element=tag, line=getattr(el, "sourceline", None))
-            if (tag, name) in names:
-                raise CaseError(f"duplicate gauge name {name!r}", element=tag, line=getattr(el, "sourceline", None))
-            names.add((tag, name))
-            timing = _Timing.parse(el, base)
-            if tag == "swl":
-                p0, p2 = _point(el.find("point0"), "swl/point0"), _point(el.find("point2"), "swl/point2")
-                pd = el.find("pointdp")
-                step = _f(pd, "value", None) or (_f(pd, "coefdp", 0.5) * dp)
-                if step <= 0:
-                    raise CaseError("pointdp must be positive", element="swl/pointdp")
+        base = _Timing(tout, 0.0, tmax, False, tout, 0.0, tmax).over(spec.default)
+        gauges = []
+        for g in spec.gauges:
+            timing = base.over(g.timing)
+            if g.kind == "swl":
+                p0, p2 = np.array(g.point0, dtype=float), np.array(g.point2, dtype=float)
+                step = g.step(dp)
                 length = float(np.linalg.norm(p2 - p0))
-                if length <= 0:
-                    raise CaseError(f"swl gauge {name!r}: point0 and point2 are the same point; a free-surface gauge "
-                                    "needs a line (one point would return a constant)", element="swl",
-                                    line=getattr(el, "sourceline", None))
                 n = int(math.floor(length / step + 1e-9)) + 1
                 s = np.minimum(np.arange(n) * step, length)
                 if s[-1] < length - 1e-12:
                     s = np.append(s, length)
                 pts = p0 + np.outer(s / length, p2 - p0)
-                ml = el.find("masslimit")
-                mass = _f(ml, "value", None)
-                if mass is None:
-                    mass = _f(ml, "coef", 0.4 if dim == 2 else 0.5) * float(c["massfluid"])
-                gauges.append(_Gauge("swl", name, timing, pts, {"p0": p0, "p2": p2, "s": s,
-                                                                 "limit": mass / dp ** dim}))
-            elif tag == "velocity":
-                gauges.append(_Gauge("vel", name, timing, _point(el.find("point"), "velocity/point")[None, :]))
-            elif tag == "maxz":
-                p0 = _point(el.find("point0"), "maxz/point0")
-                height = _f(el.find("height"), "value", None)
-                if height is None:
-                    raise CaseError(f"maxz gauge {name!r} needs <height value>", element="maxz")
-                dl = el.find("distlimit")
-                dist = _f(dl, "value", None) or _f(dl, "coefdp", 1.0) * dp
-                gauges.append(_Gauge("maxz", name, timing, np.array([p0, p0 + [0, 0, height]]),
-                                     {"p0": p0, "height": height, "distlimit": dist}))
-            elif tag == "force":
-                raise NotSupportedError("force gauges are not supported yet", element="gauges/force",
-                                        line=getattr(el, "sourceline", None))
+                mass = g.mass_limit(float(c["massfluid"]), data2d)
+                gauges.append(_Gauge("swl", g.name, timing, pts, {"p0": p0, "p2": p2, "s": s,
+                                                                   "limit": mass / dp ** dim}))
+            elif g.kind == "velocity":
+                gauges.append(_Gauge("vel", g.name, timing, np.array(g.point, dtype=float)[None, :]))
             else:
-                raise CaseError(f"unknown gauge type <{tag}> (swl, velocity, maxz, force)", element="gauges",
-                                line=getattr(el, "sourceline", None))
+                p0 = np.array(g.point0, dtype=float)
+                gauges.append(_Gauge("maxz", g.name, timing, np.array([p0, p0 + [0, 0, g.height]]),
+                                     {"p0": p0, "height": g.height, "distlimit": g.distlimit(dp)}))
         for g in gauges:
             g.next_due = g.timing.cstart
         return cls(gauges, constants, outdir)

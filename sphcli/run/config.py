@@ -9,12 +9,6 @@ from solver.config import BOUNDARY, DDT, KERNELS, STEP, VISCO, Choices, SolverCo
 
 from sphcli.errors import NotSupportedError, UserError
 
-# parameters whose non-default value asks for a feature the solver does not have yet
-_UNSUPPORTED = {
-    "Shifting": (0, "particle shifting (Shifting)"),
-    "RigidAlgorithm": (None, None),   # only matters with floating bodies
-}
-
 # command-line override name -> parameter key
 OVERRIDE_KEYS = {"tmax": "TimeMax", "tout": "TimeOut", "visco": "Visco", "ddt": "DensityDT",
                  "ddtvalue": "DensityDTvalue", "cfl": None, "dtmin": "DtMin", "dtfixed": "DtFixed",
@@ -23,15 +17,15 @@ OVERRIDE_KEYS = {"tmax": "TimeMax", "tout": "TimeOut", "visco": "Visco", "ddt": 
                  "rhopoutmax": "RhopOutMax"}
 
 
-def apply_overrides(params: dict, constants: dict, overrides: dict) -> tuple[dict, dict]:
-    """New (params, constants) with the command-line overrides applied (None means not given)."""
+def apply_overrides(params: dict, constants, overrides: dict) -> tuple[dict, object]:
+    """New (params, constants) with the command-line overrides applied (None means not given). ``constants`` is the
+    case's :class:`~sphcli.casedef.constantsdef.CaseConstants` (frozen: ``--cfl`` gives a changed copy)."""
     params = dict(params)
-    constants = dict(constants)
     for name, value in overrides.items():
         if value is None:
             continue
         if name == "cfl":
-            constants["cflnumber"] = float(value)
+            constants = constants.replace(cflnumber=float(value))
         elif name == "step":
             params["StepAlgorithm"] = {"verlet": 1, "symplectic": 2}[value]
         elif name in OVERRIDE_KEYS:
@@ -59,7 +53,7 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2) -> tup
         raise NotSupportedError(f"SlipMode = {params['SlipMode']} (mDBC {'no-slip' if int(params['SlipMode']) == 2 else 'free-slip'}) "
                                 f"is not supported yet; only SlipMode 1 (boundary velocity prescribed, as DBC)",
                                 file=str(case.xml_path), element="parameter")
-    dim = 2 if c["data2d"] else 3
+    dim = 2 if c.data2d else 3
     choices = Choices(dim=dim, kernel=_choice(KERNELS, "Kernel", params),
                       visco=_choice(VISCO, "ViscoTreatment", params), ddt=_choice(DDT, "DensityDT", params),
                       boundary=boundary, step=_choice(STEP, "StepAlgorithm", params), cell_div=cell_div)
@@ -68,17 +62,17 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2) -> tup
             raise UserError(f"parameter {key} is required", file=str(case.xml_path))
     if float(params["TimeOut"]) <= 0 or float(params["TimeMax"]) <= 0:
         raise UserError("TimeMax and TimeOut must be positive", file=str(case.xml_path))
-    g = tuple(float(x) for x in c["gravity"])
+    g = tuple(float(x) for x in c.gravity)
     if dim == 2 and g[1] != 0.0:
         raise UserError("a 2D case cannot have gravity along y", file=str(case.xml_path))
     # a small margin around the resolved domain (DualSPHysics's cell map also reaches a little beyond it), so a
     # particle sitting exactly on a limit, like a wall at posmax, is inside
-    margin = 0.1 * c["h"]
+    margin = 0.1 * c.h
     lo = [x - margin for x in case.domain[0]]
     hi = [x + margin for x in case.domain[1]]
     cfg = SolverConfig(
-        choices=choices, dp=c["dp"], h=c["h"], c0=c["cs0"], rhop0=c["rhop0"], gamma=c["gamma"], b=c["b"],
-        gravity=g, massfluid=c["massfluid"], massbound=c["massbound"], cflnumber=float(c["cflnumber"]),
+        choices=choices, dp=c.dp, h=c.h, c0=c.cs0, rhop0=c.rhop0, gamma=c.gamma, b=c.b,
+        gravity=g, massfluid=c.massfluid, massbound=c.massbound, cflnumber=float(c.cflnumber),
         visco=float(params["Visco"]), visco_bound_factor=float(params["ViscoBoundFactor"]),
         ddt_value=float(params["DensityDTvalue"]), verlet_steps=int(params["VerletSteps"]),
         dtini=float(params.get("DtIni") or 0.0), dtmin=float(params.get("DtMin") or 0.0),
@@ -87,7 +81,7 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2) -> tup
         rhopout_min=float(params["RhopOutMin"]), rhopout_max=float(params["RhopOutMax"]),
         parts_out_max=float(params.get("PartsOutMax") if params.get("PartsOutMax") is not None else 1.0),
         domain_min=tuple(map(float, lo)), domain_max=tuple(map(float, hi)),
-        data2dposy=float(c.get("data2dposy") or 0.0))
+        data2dposy=float(c.data2dposy or 0.0))
     if boundary == "mdbc":       # MdbcThreshold: minimum kernel sum at the ghost node for a correction
         cfg.extra["mdbc_sum_limit"] = float(params.get("MdbcThreshold") or 0.0)
     if cfg.verlet_steps < 1:

@@ -31,10 +31,13 @@ State across ``--resume``: chains and pistons are functions of time; the AWAS co
 restart file (keys ``motion_awas<k>_*``) and read back. With ``savedata`` > 0 the per-step AWAS record goes to
 ``OUTDIR/AWAS_mkbound<mk>.csv`` (semicolon CSV, one row per step; rows after a resume point are dropped).
 
-Checks before any step (each one :class:`sphcli.errors.CaseError` line): a paddle mkbound that is no mk of the case
-or not a moving boundary; a wave the paddle cannot make (Miche / depth-limited breaking, from
-:mod:`sphcli.casedef.wavepaddles`); a paddle whose largest excursion would leave the simulation domain; an AWAS gauge
-outside the domain or not in the fluid at t = 0; an mvfile whose time does not increase.
+Checks (each one :class:`sphcli.errors.CaseError` line), made by :func:`check_motion` both at ``sph gencase`` (before
+it writes anything: errors name the ``*_Def.xml``) and before the first step of ``sph run`` (a resolved case edited
+by hand is refused too): a paddle mkbound that is no mk of the case, not a moving boundary or without particles; an
+``<objreal ref>`` that names no boundary mk; a paddle <depth> that is not the water depth in front of it; a paddle
+whose largest excursion would leave the simulation domain; an AWAS gauge outside the domain or not in the fluid at
+t = 0. A wave the paddle cannot make (Miche / depth-limited breaking) and an mvfile whose time does not increase are
+refused where the case is parsed (:mod:`sphcli.casedef.wavepaddles`).
 """
 from __future__ import annotations
 
@@ -48,7 +51,7 @@ from solver.waves.motion import MotionChain
 from sphcli.errors import CaseError
 from sphcli.io.atomic import atomic_write_text
 from sphcli.io.partio import TYPE_FLUID, TYPE_MOVING
-from sphcli.casedef.wavepaddles import check_paddles_move, describe, parse_motion, parse_wavepaddles
+from sphcli.casedef.wavepaddles import check_paddles_move, describe
 
 AWAS_STATE = ("displacement", "velocity", "u_corr_prev", "active", "drift_active", "_corr_start", "_corr_sign",
               "n_limited")
@@ -265,41 +268,20 @@ def _check_paddle_depth(p, pm, paddle_pos, fluid_pos, dp, h):
                         file=p.file, line=p.line, element="depth")
 
 
-def _number_fn(case):
-    from sphcli.casedef.xmlutil import Ctx
-    return Ctx(case.xml_path).number
+def check_motion(case, init, h=None, log=None, record_awas=False):
+    """Check the moving boundaries of a case against its initial particles and set them up: the one set of checks
+    ``sph gencase`` (before it writes anything, on the case it is about to write) and ``sph run`` (on the resolved
+    case, which may have been edited by hand) both run. None when the case has neither <motion> nor wave paddles,
+    else ``(mks, moving_obj, chains, pistons, awas)`` for :class:`MotionDriver`.
 
-
-def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=False):
-    """The :class:`MotionDriver` of a resolved case, or None when it has neither <motion> nor wave paddles.
-
-    ``init`` is the initial :class:`PartData` (gencase file); ``h`` the kernel length (default the case's)."""
-    root = case.root
-    xml = str(case.xml_path)
-    number = _number_fn(case)
-    casedef = root.find("casedef")
-    base_dir = Path(case.xml_path).parent
-    try:
-        motion = parse_motion(casedef, file=xml, number=number, base_dir=base_dir) if casedef is not None else None
-    except CaseError as exc:
-        # mvfile names are relative to the *_Def.xml; gencase output may live elsewhere: try the working dir
-        if "motion file not found" not in str(exc):
-            raise
-        motion = parse_motion(casedef, file=xml, number=number, base_dir=Path.cwd())
-    gvec = case.constants["gravity"]
-    gabs = float(np.linalg.norm(gvec))
-    paddles = parse_wavepaddles(root.find("execution"), file=xml, number=number, gravity=gabs or 9.81)
-    has_motion = motion is not None and len(motion.objects) > 0
-    if not has_motion and not paddles.pistons:
+    ``case``: a :class:`sphcli.casedef.ResolvedCase` (typed ``motion``, ``wavepaddles``, ``constants``, ``domain``,
+    ``mkblocks`` and the mk mapping); ``init``: the initial :class:`PartData`; ``h``: the kernel length (default the
+    case's). Each failed check is one :class:`CaseError` naming the element of the file the typed section came from
+    (the ``*_Def.xml`` at gencase); ``log`` gets the warnings."""
+    motion, paddles = case.motion, case.wavepaddles
+    if not motion.objects and not paddles.pistons:
         return None
-    fc_first = None
-    parts = root.find("execution/particles")
-    if parts is not None and parts.get("mkboundfirst") is not None:
-        fc_first = int(parts.get("mkboundfirst"))
-    blocks = {}
-    for b in case.mkblocks:
-        if b.type != TYPE_FLUID:
-            blocks[b.mk - fc_first if fc_first is not None else b.mk] = b
+    blocks = case.bound_blocks()
     # paddles must name an existing, moving boundary mk
     for p in paddles.pistons:
         if p.mkbound not in blocks:
@@ -311,12 +293,11 @@ def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=F
         if blocks[p.mkbound].type != TYPE_MOVING:
             raise CaseError(f"wave paddle mkbound {p.mkbound} has no moving particles", file=p.file, line=p.line,
                             element="piston")
-    refs = sorted(o.ref for o in motion.objects) if motion is not None else []
     for o in motion.objects:
         if o.ref not in blocks:
             raise CaseError(f"<objreal ref=\"{o.ref}\"> names no boundary mk of this case", file=o.file,
                             line=o.line, element="objreal")
-    mks = [m for m in refs if blocks[m].type == TYPE_MOVING]
+    mks = [m for m in case.moving_order() if blocks[m].type == TYPE_MOVING]
     obj_of = {m: k for k, m in enumerate(mks)}
     moving_obj = np.full(init.n, -1, dtype=np.int64)
     for m, k in obj_of.items():
@@ -327,8 +308,8 @@ def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=F
         if o.ref in obj_of:
             chains[obj_of[o.ref]] = o.chain()
     c = case.constants
-    dp, data2d = float(c["dp"]), bool(c["data2d"])
-    h = float(h if h is not None else c["h"])
+    dp, data2d = float(c.dp), bool(c.data2d)
+    h = float(h if h is not None else c.h)
     lo, hi = np.asarray(case.domain[0], float), np.asarray(case.domain[1], float)
     pistons, awas = {}, []
     is_fluid = init.type == TYPE_FLUID
@@ -365,20 +346,34 @@ def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=F
             face_x = float(ppos[near, 0].max() if near.any() else ppos[:, 0].max())
             zmin, zmax = a.gauge_z_range(lo[2], hi[2])
             zs = np.arange(zmin, zmax + 1e-9 * max(1.0, abs(zmax)), a.gaugedp * dp)
-            limit = a.mass_limit_coef(data2d) * float(c["massfluid"]) / dp ** (2 if data2d else 3)
+            limit = a.mass_limit_coef(data2d) * float(c.massfluid) / dp ** (2 if data2d else 3)
             aw = _Awas(k, p, ctrl, face_x, zs, limit, a.gaugey, a.swl, p.mkbound)
             gx = aw.gauge_x()
             if not (lo[0] <= gx <= hi[0]) or (not data2d and not (lo[1] <= a.gaugey <= hi[1])):
                 raise CaseError(f"AWAS gauge of mkbound {p.mkbound} at x = {gx:.4g} m, y = {a.gaugey:g} m is outside "
-                                f"the simulation domain", file=p.file, line=p.line, element="awas_zsurf")
+                                f"the simulation domain", file=a.file or p.file, line=a.line or p.line,
+                                element="awas_zsurf")
             z = surface_elevation(init.pos[is_fluid], init.rhop[is_fluid].astype(float), gx, a.gaugey, zs, h,
-                                  float(c["massfluid"]), limit, data2d)
+                                  float(c.massfluid), limit, data2d)
             if not math.isfinite(z):
                 raise CaseError(f"AWAS gauge of mkbound {p.mkbound} at x = {gx:.4g} m, y = {a.gaugey:g} m, z "
                                 f"{zmin:g} .. {zmax:g} m is not in the fluid at t = 0 (check gaugex, gaugey, "
-                                f"gaugezmin)", file=p.file, line=p.line, element="awas_zsurf")
+                                f"gaugezmin)", file=a.file or p.file, line=a.line or p.line, element="awas_zsurf")
             if abs(z - a.swl) > max(3.0 * dp, 0.1 * p.depth) and log is not None:
                 log(f"warning: AWAS gauge of mkbound {p.mkbound}: the surface at t = 0 is at z = {z:.4g} m, not at "
                     f"swl = {a.swl:g} m")
             awas.append(aw)
-    return MotionDriver(mks, moving_obj, chains, pistons, awas, outdir or case.xml_path.parent, c, log=log)
+    return mks, moving_obj, chains, pistons, awas
+
+
+def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=False):
+    """The :class:`MotionDriver` of a resolved case, or None when it has neither <motion> nor wave paddles.
+
+    ``init`` is the initial :class:`PartData` (gencase file); ``h`` the kernel length (default the case's). The
+    checks are :func:`check_motion`'s (gencase ran them already; a resolved case edited by hand meets them again)."""
+    setup = check_motion(case, init, h=h, log=log, record_awas=record_awas)
+    if setup is None:
+        return None
+    mks, moving_obj, chains, pistons, awas = setup
+    return MotionDriver(mks, moving_obj, chains, pistons, awas, outdir or case.xml_path.parent, case.constants,
+                        log=log)

@@ -78,13 +78,11 @@ class Run:
         self._logfile = open(self.outdir / "Run.out", "a")
 
     def _make_gauges(self):
-        el = self.case.root.find("execution/special/gauges")
-        if el is None:
+        if self.case.gauges is None:
             return None
         from sphcli.measure.inrun import InRunGauges
-        c = dict(self.init.constants)
-        c.update(timeout=self.tout, timemax=self.tmax, h=self.cfg.h)
-        return InRunGauges.from_xml(el, c, self.outdir)
+        c = dict(self.case.constants, timeout=self.tout, timemax=self.tmax, h=self.cfg.h)
+        return InRunGauges.from_spec(self.case.gauges, c, self.outdir)
 
     def _sample_gauges(self):
         sim = self.sim
@@ -101,8 +99,10 @@ class Run:
 
     def _part_data(self, part: int) -> PartData:
         idp, pos, vel, rho = self.sim.snapshot(copy=False)   # written at once: views suffice
+        # the case facts come from the resolved case (Case.xml), the one source of the constants
         return PartData(idp=idp, pos=pos, vel=vel, rhop=rho, time=self.sim.time, part=part, step=self.sim.nstep,
-                        constants=self.init.constants, counts=self.init.counts, mkblocks=self.init.mkblocks)
+                        constants=self.case.constants.part_attributes(), counts=self.case.counts,
+                        mkblocks=self.case.mkblocks)
 
     def _write_restart(self, part: int):
         st = self.sim.restart_state(copy=False)
