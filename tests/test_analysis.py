@@ -133,6 +133,12 @@ def test_vorticity_rigid_rotation():
     assert np.max(np.abs(wc[inner] - 2 * om)) < 1e-10
     wp = fields.vorticity_2d(d.pos, vel, vol, d.constants["h"], True)
     assert np.max(np.abs(wp[inner] / (2 * om) - 1)) < 0.01
+    # the cubic spline's gradient (Kernel 1): corrected still exact; the plain one has a larger lattice moment error
+    # (measured 1.6 %) and differs from Wendland's (by up to 0.033 1/s), so the kernel choice reaches the gradient
+    cc = fields.vorticity_2d(d.pos, vel, vol, d.constants["h"], True, correct=True, kernel="cubic")
+    assert np.max(np.abs(cc[inner] - 2 * om)) < 1e-10
+    cp = fields.vorticity_2d(d.pos, vel, vol, d.constants["h"], True, kernel="cubic")
+    assert np.max(np.abs(cp[inner] / (2 * om) - 1)) < 0.02 and np.max(np.abs(cp[inner] - wp[inner])) > 0.01
 
 
 def test_fft_lowpass():

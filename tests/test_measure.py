@@ -77,6 +77,57 @@ def test_flat_surface_gauge():
     assert core.elevation_columns(d, [dry])[0] == pytest.approx(0.0)
 
 
+def _hand_sum(point, pos, weight, h, kernel):
+    """sum_j weight_j W(|point - x_j|) in 2D, W written out from its textbook form (not the solver's code):
+    Wendland C2 a (1 + 2q)(1 - q/2)^4, a = 7/(4 pi h^2); cubic spline a (1 - 1.5 q^2 + 0.75 q^3) (q < 1),
+    a/4 (2 - q)^3 (1 <= q < 2), a = 10/(7 pi h^2)."""
+    q = np.linalg.norm(pos - point, axis=1) / h
+    if kernel == "wendland":
+        w = 7 / (4 * np.pi * h * h) * (1 + 2 * q) * np.clip(1 - q / 2, 0, None) ** 4
+    else:
+        w = 10 / (7 * np.pi * h * h) * np.where(q < 1, 1 - 1.5 * q ** 2 + 0.75 * q ** 3,
+                                                 0.25 * np.clip(2 - q, 0, None) ** 3)
+    return float(np.sum(weight * w))
+
+
+def test_cubic_kernel_sums_match_hand_computation():
+    """The kernel sum S0 and mass sum M of a lattice with the cubic spline (Kernel 1) match the textbook formula to
+    1e-12 and differ from Wendland's by far more (measured 4.0e-3 at a node, 1.5e-3 at a cell centre, 1.6e-2 dp/2
+    above the surface), so the kernel choice reaches the sums."""
+    d, _ = lattice_2d(lx=1.0, lz=0.5, dp=0.02, hydrostatic=True)
+    h, mass = d.constants["h"], d.mass()
+    vol = mass / d.rhop
+    pts = np.array([[0.5, 0, 0.2], [0.51, 0, 0.21], [0.5, 0, 0.53]])
+    for kernel in ("wendland", "cubic"):
+        d.constants["kernel"] = kernel
+        res = core.measure_part(d, pts, ["vol", "mass"])
+        for k, p in enumerate(pts):
+            assert res["vol"][k] == pytest.approx(_hand_sum(p, d.pos, vol, h, kernel), rel=1e-12)
+            assert res["mass"][k] == pytest.approx(_hand_sum(p, d.pos, mass, h, kernel), rel=1e-12)
+    for p in pts:
+        assert abs(_hand_sum(p, d.pos, vol, h, "cubic") - _hand_sum(p, d.pos, vol, h, "wendland")) > 1e-3
+
+
+def test_measure_uses_the_case_kernel(dambreak_case, tmp_path, capsys):
+    """`sph measure` on a gencase output with Kernel 1 interpolates with the cubic spline, and with Wendland when the
+    case says Kernel 2 (the kernel comes from the resolved case next to the part files)."""
+    from sphcli.io.bi4 import case_kernel
+    from sphcli.io.partio import read_particles
+    for value, kernel in ((1, "cubic"), (2, "wendland")):
+        out = dambreak_case(f"k{value}", parameters={"Kernel": value})
+        d = read_particles(next(out.glob("*.h5")))
+        write_particles(part_path(out, 0), d)
+        assert case_kernel(out) == case_kernel(part_path(out, 0)) == kernel
+        rc, _, err = run_cli(["measure", out, "--point", "0.3,0,0.2", "--vars", "vol", "--savecsv",
+                              tmp_path / f"k{value}"], capsys)
+        assert rc == 0, err
+        got = read_measure_csv(tmp_path / f"k{value}_Vol.csv").data[0, 0]
+        fluid = d.type == 3
+        vol = (d.mass() / d.rhop)[fluid]
+        expect = _hand_sum(np.array([0.3, 0, 0.2]), d.pos[fluid], vol, d.constants["h"], kernel)
+        assert got == pytest.approx(expect, rel=1e-5)        # the CSV's 6 significant digits
+
+
 # ----------------------------------------------------------------------------- DualSPHysics MeasureTool
 def _rows(csv):
     return {int(p): csv.data[k] for k, p in enumerate(csv.parts)}

@@ -17,7 +17,10 @@ arrays Idp, Pos (or Posd), Vel, Rhop in the solver's cell order; we sort them by
 mk blocks (``MkBlocks/MkBlock_NNN`` with Type, Mk, MkType, Count; blocks follow each other in id order).
 
 :func:`open_parts` lists the parts of either an sphcli output folder (``outdir/data/Part_NNNN.h5``) or a folder of
-DualSPHysics ``.bi4`` files, so every post tool reads both.
+DualSPHysics ``.bi4`` files, so every post tool reads both. Each loaded part carries the case's SPH kernel in
+``constants["kernel"]`` (:func:`case_kernel`): the resolved case's ``Kernel`` parameter where ``sph gencase`` output
+sits next to the parts, else Wendland -- DualSPHysics's default; ``Part_Head.ibi4`` and the part files do not store
+the kernel (their head holds ViscoType and ViscoValue, no kernel).
 """
 from __future__ import annotations
 
@@ -221,9 +224,33 @@ def list_bi4(folder) -> list[tuple[int, Path]]:
     return sorted(out)
 
 
+def case_kernel(path) -> str:
+    """Kernel name ("wendland" | "cubic", :data:`solver.config.KERNELS`) of the case whose parts are at ``path`` (an
+    outdir, its ``data`` folder or a part file): the resolved case's ``Kernel`` parameter (1 cubic spline, 2 Wendland)
+    when the folder holds ``sph gencase`` output, Wendland otherwise (DualSPHysics folders, see the module doc)."""
+    from solver.config import KERNELS
+    from sphcli.casedef.resolved import load_resolved_case
+    path = Path(path)
+    folder = path.parent if path.is_file() else path
+    if folder.name == "data":
+        folder = folder.parent
+    try:
+        case = load_resolved_case(folder)
+    except UserError:             # no gencase output here: a DualSPHysics folder, or bare part files
+        return "wendland"
+    return KERNELS[int(case.parameters["Kernel"])]
+
+
+def _with_kernel(load, kernel: str) -> PartData:
+    d = load()
+    d.constants["kernel"] = kernel
+    return d
+
+
 def open_parts(path, first: int | None = None, last: int | None = None) -> list[tuple[int, callable]]:
     """(part number, loader) pairs for an sphcli outdir (``data/Part_NNNN.h5``), its ``data`` folder, or a folder of
-    DualSPHysics ``Part_XXXX.bi4`` files (or a single part file). ``loader()`` returns PartData.
+    DualSPHysics ``Part_XXXX.bi4`` files (or a single part file). ``loader()`` returns PartData, with the case's
+    kernel in ``constants["kernel"]`` (:func:`case_kernel`).
 
     Raises UserError when nothing is found or the requested range [first, last] selects no part.
     """
@@ -253,4 +280,5 @@ def open_parts(path, first: int | None = None, last: int | None = None) -> list[
     if not sel:
         have = f"{pairs[0][0]}..{pairs[-1][0]}"
         raise UserError(f"no part in the range first={first} last={last} (parts available: {have})", file=str(path))
-    return sel
+    kernel = case_kernel(path)
+    return [(k, partial(_with_kernel, f, kernel)) for k, f in sel]

@@ -19,7 +19,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import h5py
+import numba as nb
 import numpy as np
+
+from solver.terms.eos import tait_pressure
 
 from sphcli.io.atomic import atomic_path
 
@@ -76,13 +79,29 @@ class PartData:
         return mk
 
     def pressure(self) -> np.ndarray:
-        """Tait equation of state p = B((rho/rho0)^gamma - 1)."""
-        c = self.constants
-        return c["b"] * ((self.rhop.astype(np.float64) / c["rhop0"]) ** c["gamma"] - 1.0)
+        """Tait equation of state p = B((rho/rho0)^gamma - 1), the solver's (:func:`tait_pressures`)."""
+        return tait_pressures(self.rhop, self.constants)
 
     def mass(self) -> np.ndarray:
         fluid = self.type == TYPE_FLUID
         return np.where(fluid, self.constants["massfluid"], self.constants["massbound"])
+
+
+def tait_pressures(rho, constants: dict) -> np.ndarray:
+    """p = B((rho/rho0)^gamma - 1) of each density (float64), through the solver's
+    :func:`solver.terms.eos.tait_pressure`, so that post tools get the pressure the run computed for that density.
+    ``constants`` holds b, rhop0 and gamma (as :attr:`PartData.constants`)."""
+    rho = np.ascontiguousarray(rho, dtype=np.float64)
+    return _tait_array(rho.ravel(), float(constants["b"]), 1.0 / float(constants["rhop0"]),
+                       float(constants["gamma"])).reshape(rho.shape)
+
+
+@nb.njit(cache=True)
+def _tait_array(rho, b, inv_rhop0, gamma):
+    out = np.empty(rho.shape[0])
+    for i in range(rho.shape[0]):
+        out[i] = tait_pressure(rho[i], b, inv_rhop0, gamma)
+    return out
 
 
 def write_particles(path, data: PartData, vel_dtype=np.float32, rhop_dtype=np.float32) -> None:

@@ -1,7 +1,8 @@
 """MeasureTool's role: interpolate particle fields at points over a range of parts; elevation by mass threshold.
 
-Interpolation (see :mod:`sphcli.measure.kernel`): f(x) = sum_j V_j f_j W / sum_j V_j W, V_j = m_j/rho_j, Wendland
-kernel with the case's h, where the kernel sum reaches ``kclimit`` (0.5); the dummy value (0) elsewhere.
+Interpolation (see :mod:`sphcli.measure.kernel`): f(x) = sum_j V_j f_j W / sum_j V_j W, V_j = m_j/rho_j, with the
+case's kernel and h (``constants["kernel"]``, which :func:`sphcli.io.bi4.open_parts` sets from the resolved case;
+Wendland when absent), where the kernel sum reaches ``kclimit`` (0.5); the dummy value (0) elsewhere.
 
 Pressure: two ways were compared against MeasureTool 5.0's CSV for DualSPHysics's 2D dam break (parts 0, 30, 50,
 points (0.2, 0, 0.2) and (0.4, 0, 0.2)): the Tait pressure of the interpolated density, and the Shepard interpolation
@@ -24,8 +25,8 @@ import sys
 import numpy as np
 
 from sphcli.errors import UserError
-from sphcli.io.partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, PartData
-from sphcli.measure.kernel import CellList, interpolate, kernel_sums
+from sphcli.io.partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, PartData, tait_pressures
+from sphcli.measure.kernel import DEFAULT_KERNEL, CellList, interpolate, kernel_sums
 
 TYPE_SETS = {"all": {0, 1, 2, 3}, "bound": {0, 1, 2}, "fixed": {TYPE_FIXED}, "moving": {TYPE_MOVING},
              "floating": {TYPE_FLOATING}, "fluid": {TYPE_FLUID}}
@@ -96,6 +97,11 @@ def dim_of(consts) -> int:
     return 2 if bool(consts.get("data2d", False)) else 3
 
 
+def kernel_of(consts) -> str:
+    """The case's kernel name ("wendland" or "cubic") from PartData constants; Wendland when not known."""
+    return consts.get("kernel", DEFAULT_KERNEL)
+
+
 def measure_part(d: PartData, points, vars_, types=None, mks=None, kclimit=0.5, dummy=0.0, press_mode="tait",
                  warn_outside=True):
     """Values at ``points`` for one part: dict var -> (m,) or (m,3) array."""
@@ -106,7 +112,8 @@ def measure_part(d: PartData, points, vars_, types=None, mks=None, kclimit=0.5, 
     mass = d.mass()[sel]
     vol = mass / rho
     fields = np.column_stack([d.vel[sel].astype(np.float64), rho, d.pressure()[sel]])
-    out, s0, ms, near = interpolate(points, pos, vol, mass, fields, c["h"], bool(c.get("data2d")), kclimit, dummy)
+    out, s0, ms, near = interpolate(points, pos, vol, mass, fields, c["h"], bool(c.get("data2d")), kclimit, dummy,
+                                    kernel=kernel_of(c))
     res = {}
     for v in vars_:
         if v == "vel":
@@ -119,7 +126,7 @@ def measure_part(d: PartData, points, vars_, types=None, mks=None, kclimit=0.5, 
             else:
                 ok = s0 >= kclimit
                 p = np.full(len(s0), float(dummy))
-                p[ok] = c["b"] * ((out[ok, 3] / c["rhop0"]) ** c["gamma"] - 1.0)
+                p[ok] = tait_pressures(out[ok, 3], c)
                 res[v] = p
         elif v == "mass":
             res[v] = ms
@@ -151,7 +158,7 @@ def elevation_columns(d: PartData, cols, types=None, mks=None, coefmass=None, ma
     pts = np.vstack(cols)
     cells = CellList(pos, 2.0 * c["h"], dim == 2)
     _, ms, _, _ = kernel_sums(pts, pos, mass / np.maximum(d.rhop[sel], 1e-12), mass, np.zeros((len(pos), 0)),
-                              c["h"], dim == 2, cells)
+                              c["h"], dim == 2, cells, kernel=kernel_of(c))
     out, k0 = np.empty(len(cols)), 0
     for i, col in enumerate(cols):
         m = ms[k0:k0 + len(col)]

@@ -1,38 +1,40 @@
-"""SPH interpolation at arbitrary points with the Wendland C2 kernel (support 2h), numba-compiled.
+"""SPH interpolation at arbitrary points with the case's kernel (support 2h), numba-compiled.
 
-W(q) = a (1 + 2q)(1 - q/2)^4 for q = r/h < 2, a = 7/(4 pi h^2) in 2D and 21/(16 pi h^3) in 3D (Wendland 1995;
-DualSPHysics's kernel 2). At a point x the sums are
+The kernel is the solver's (:mod:`solver.kernels`): ``kernel="wendland"`` (Wendland C2, DualSPHysics's Kernel 2 and
+its default) or ``"cubic"`` (cubic spline, Kernel 1), with the normalisation of :func:`solver.kernels.kernel_constants`
+for the dimension. At a point x the sums are
 
 * kernel sum      S0(x) = sum_j V_j W(x - x_j),  V_j = m_j / rho_j
 * mass sum        M(x)  = sum_j m_j W(x - x_j)   (the "kernel-summed mass" of the elevation gauges)
 * field sums      F(x)  = sum_j V_j f_j W(x - x_j)
 
 and the Shepard-normalised value is F/S0 where S0 >= kclimit (MeasureTool's rule, default 0.5), a dummy value
-elsewhere. Neighbours come from a uniform cell list of cell size 2h.
+elsewhere. Neighbours come from a uniform cell list of cell size 2h, sorted by the solver's stable counting sort
+(:func:`solver.neighbours.counting_sort`). The cells themselves are found here, not by
+:func:`solver.neighbours.compute_cells`: that one maps a position outside its grid to a sentinel (right for a run,
+whose domain excludes such particles), while a post tool bins every particle (indices clamped to a table that spans
+them) and must locate query points anywhere, even outside the table; one rule, floor((x - lo) / cell), serves both.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numba as nb
 import numpy as np
 
+from solver.kernels import kernel_constants, kernel_functions
+from solver.neighbours import counting_sort
 
-def kernel_constant(h: float, data2d: bool) -> float:
-    return 7.0 / (4.0 * math.pi * h * h) if data2d else 21.0 / (16.0 * math.pi * h ** 3)
-
-
-@nb.njit(cache=True)
-def wendland(r, h, awen):
-    q = r / h
-    if q >= 2.0:
-        return 0.0
-    t = 1.0 - 0.5 * q
-    return awen * (1.0 + 2.0 * q) * t * t * t * t
+DEFAULT_KERNEL = "wendland"      # DualSPHysics's default (Kernel 2)
 
 
 class CellList:
-    """Particles sorted into cubic cells of size ``cell`` (>= 2h); 2D cases collapse y to one cell."""
+    """Particles sorted into cubic cells of size ``cell`` (>= 2h); 2D cases collapse y to one cell.
+
+    ``order[r]`` is the input row of sorted row r, ``pos`` the sorted positions and ``start[c]:start[c + 1]`` the
+    sorted rows of cell c (cell index (iz * ny + iy) * nx + ix, as the solver's :class:`solver.neighbours.Grid`).
+    """
 
     def __init__(self, pos: np.ndarray, cell: float, data2d: bool = False):
         pos = np.ascontiguousarray(pos, dtype=np.float64)
@@ -50,7 +52,11 @@ class CellList:
             self.dims = dims
         if data2d:
             self.dims[1] = 1
-        self.order, self.start = _build(pos, self.lo, self.cell, self.dims)
+        n, ncells = len(pos), int(np.prod(self.dims))
+        self.order = np.empty(n, dtype=np.int64)
+        self.start = np.empty(ncells + 1, dtype=np.int64)
+        counting_sort(_cell_keys(pos, self.lo, self.cell, self.dims), 0, n, ncells, self.start, self.order,
+                      np.empty(ncells + 2, dtype=np.int64))
         self.pos = pos[self.order]
 
 
@@ -63,76 +69,72 @@ def _cellof(p, lo, cell, dims):
 
 
 @nb.njit(cache=True)
-def _build(pos, lo, cell, dims):
-    """Counting sort of the particles by cell (O(n)); start[c]:start[c+1] are the sorted rows of cell c."""
-    n = pos.shape[0]
-    ncell = dims[0] * dims[1] * dims[2]
-    key = np.empty(n, dtype=np.int64)
-    start = np.zeros(ncell + 1, dtype=np.int64)
-    for i in range(n):
+def _cell_keys(pos, lo, cell, dims):
+    """Cell of each particle, its indices clamped to the table (the table spans the particles)."""
+    key = np.empty(pos.shape[0], dtype=np.int64)
+    for i in range(pos.shape[0]):
         ix, iy, iz = _cellof(pos[i], lo, cell, dims)
         ix = min(max(ix, 0), dims[0] - 1)
         iy = min(max(iy, 0), dims[1] - 1)
         iz = min(max(iz, 0), dims[2] - 1)
-        k = (iz * dims[1] + iy) * dims[0] + ix
-        key[i] = k
-        start[k + 1] += 1
-    for c in range(ncell):
-        start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        order[fill[key[i]]] = i
-        fill[key[i]] += 1
-    return order, start
+        key[i] = (iz * dims[1] + iy) * dims[0] + ix
+    return key
 
 
-@nb.njit(cache=True)
-def _sums(pts, spos, start, lo, cell, dims, h, awen, vol, mass, fields, s0, ms, fs, near):
-    npt = pts.shape[0]
-    nf = fields.shape[1]
-    rr = 2.0 * h
-    reach = int(math.ceil(rr / cell))
-    for k in range(npt):
-        ix, iy, iz = _cellof(pts[k], lo, cell, dims)
-        dmin = 1e300
-        for cz in range(iz - reach, iz + reach + 1):
-            if cz < 0 or cz >= dims[2]:
-                continue
-            for cy in range(iy - reach, iy + reach + 1):
-                if cy < 0 or cy >= dims[1]:
+@functools.lru_cache(maxsize=None)
+def _sums_function(kernel: str):
+    """The point-sum loop compiled for one kernel (its W is a closure constant, inlined: no branch per pair)."""
+    kernel_w, _ = kernel_functions(kernel)
+
+    @nb.njit(cache=True)
+    def sums(pts, spos, start, lo, cell, dims, h, kw, vol, mass, fields, s0, ms, fs, near):
+        npt = pts.shape[0]
+        nf = fields.shape[1]
+        rr = 2.0 * h
+        reach = int(math.ceil(rr / cell))
+        for k in range(npt):
+            ix, iy, iz = _cellof(pts[k], lo, cell, dims)
+            dmin = 1e300
+            for cz in range(iz - reach, iz + reach + 1):
+                if cz < 0 or cz >= dims[2]:
                     continue
-                for cx in range(ix - reach, ix + reach + 1):
-                    if cx < 0 or cx >= dims[0]:
+                for cy in range(iy - reach, iy + reach + 1):
+                    if cy < 0 or cy >= dims[1]:
                         continue
-                    c = (cz * dims[1] + cy) * dims[0] + cx
-                    for j in range(start[c], start[c + 1]):
-                        dx = pts[k, 0] - spos[j, 0]
-                        dy = pts[k, 1] - spos[j, 1]
-                        dz = pts[k, 2] - spos[j, 2]
-                        r2 = dx * dx + dy * dy + dz * dz
-                        if r2 >= rr * rr:
+                    for cx in range(ix - reach, ix + reach + 1):
+                        if cx < 0 or cx >= dims[0]:
                             continue
-                        r = math.sqrt(r2)
-                        w = wendland(r, h, awen)
-                        s0[k] += vol[j] * w
-                        ms[k] += mass[j] * w
-                        for f in range(nf):
-                            fs[k, f] += vol[j] * w * fields[j, f]
-                        if r2 < dmin:
-                            dmin = r2
-                            near[k] = j
+                        c = (cz * dims[1] + cy) * dims[0] + cx
+                        for j in range(start[c], start[c + 1]):
+                            dx = pts[k, 0] - spos[j, 0]
+                            dy = pts[k, 1] - spos[j, 1]
+                            dz = pts[k, 2] - spos[j, 2]
+                            r2 = dx * dx + dy * dy + dz * dz
+                            if r2 >= rr * rr:
+                                continue
+                            w = kernel_w(r2, h, kw)
+                            s0[k] += vol[j] * w
+                            ms[k] += mass[j] * w
+                            for f in range(nf):
+                                fs[k, f] += vol[j] * w * fields[j, f]
+                            if r2 < dmin:
+                                dmin = r2
+                                near[k] = j
+    return sums
 
 
-def kernel_sums(points, pos, vol, mass, fields, h, data2d, cells: CellList | None = None):
+def kernel_sums(points, pos, vol, mass, fields, h, data2d, cells: CellList | None = None, *,
+                kernel: str = DEFAULT_KERNEL):
     """Raw sums at ``points`` (m x 3): (S0, M, F (m x k), index of the nearest particle within 2h or -1).
 
     ``fields`` is (n x k) per-particle values; vol, mass per particle. Indices refer to the input order.
+    ``kernel``: "wendland" (default) or "cubic", as :data:`solver.config.KERNELS` names DualSPHysics's Kernel 2 / 1.
     """
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     fields = np.asarray(fields, dtype=np.float64)
     if fields.ndim == 1:
         fields = fields[:, None]
+    kw = kernel_constants(kernel, 2 if data2d else 3, h)[0]
     cells = cells if cells is not None else CellList(pos, 2.0 * h, data2d)
     o = cells.order
     m = len(points)
@@ -140,16 +142,18 @@ def kernel_sums(points, pos, vol, mass, fields, h, data2d, cells: CellList | Non
     fs = np.zeros((m, fields.shape[1]))
     near = -np.ones(m, dtype=np.int64)
     if len(o):
-        _sums(points, cells.pos, cells.start, cells.lo, cells.cell, cells.dims, float(h),
-              kernel_constant(h, data2d), np.ascontiguousarray(vol, dtype=np.float64)[o],
-              np.ascontiguousarray(mass, dtype=np.float64)[o], np.ascontiguousarray(fields[o]), s0, ms, fs, near)
+        _sums_function(kernel)(points, cells.pos, cells.start, cells.lo, cells.cell, cells.dims, float(h), kw,
+                               np.ascontiguousarray(vol, dtype=np.float64)[o],
+                               np.ascontiguousarray(mass, dtype=np.float64)[o], np.ascontiguousarray(fields[o]), s0,
+                               ms, fs, near)
     near = np.where(near >= 0, o[np.maximum(near, 0)], -1)
     return s0, ms, fs, near
 
 
-def interpolate(points, pos, vol, mass, fields, h, data2d, kclimit=0.5, dummy=0.0, cells=None):
+def interpolate(points, pos, vol, mass, fields, h, data2d, kclimit=0.5, dummy=0.0, cells=None, *,
+                kernel: str = DEFAULT_KERNEL):
     """Shepard-normalised values (m x k) where S0 >= kclimit, ``dummy`` elsewhere; also returns S0 and M."""
-    s0, ms, fs, near = kernel_sums(points, pos, vol, mass, fields, h, data2d, cells)
+    s0, ms, fs, near = kernel_sums(points, pos, vol, mass, fields, h, data2d, cells, kernel=kernel)
     ok = s0 >= kclimit
     out = np.full(fs.shape, float(dummy))
     out[ok] = fs[ok] / s0[ok, None]

@@ -1,6 +1,6 @@
 """Hydrostatic tank: 1 m of still water, DBC walls, 2 s (``cases/hydrostatic2d``).
 
-Checks, at the end of the run: the pressure interpolated at probes on the tank's centre line (Wendland kernel,
+Checks, at the end of the run: the pressure interpolated at probes on the tank's centre line (the case's kernel,
 Shepard-normalised, as MeasureTool) against p = rho0 g depth, for 0.1 <= z <= 0.9 m (away from the bottom
 layer); depth is measured from the free surface, the top fluid particle + dp/2. The largest fluid speed must stay
 below 0.01 sqrt(g H), and no particle may be excluded.
@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from sphcli.measure.core import measure_part
-from sphcli.io.partio import TYPE_FLUID, list_parts, read_particles
+from sphcli.io.bi4 import open_parts
+from sphcli.io.partio import TYPE_FLUID, list_parts
 from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
 
@@ -26,7 +27,7 @@ Z_PROBES = np.round(np.arange(0.1, 0.91, 0.1), 6)
 def pressure_profile(outdir, part_path=None):
     """(z, p_sph, p_exact, vmax) at the last part (or the given one)."""
     path = part_path or list_parts(outdir)[-1][1]
-    p = read_particles(path)
+    p = open_parts(path)[0][1]()              # with the case's kernel for the interpolation
     fluid = p.type == TYPE_FLUID
     dp = p.constants["dp"]
     top = float(p.pos[fluid, 2].max()) + 0.5 * dp
