@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from solver.waves import theory
 from sphcli.analysis import averaging, depth, fields, waves
 from sphcli.errors import UserError
 from sphcli.measure import core
@@ -109,7 +110,7 @@ def test_radiation_stress_and_mass_transport_linear():
     xs = np.array([1.0, 1.2, 1.4])
     terms = _columns_for_terms(xs, A / 25)
     s10 = waves.sxx_linear(H, K, HD)
-    assert s10 == pytest.approx(waves.energy(H) * (2 * waves.group_factor(K, HD) - 0.5), rel=1e-12)
+    assert s10 == pytest.approx(waves.energy(H) * (2 * theory.n_factor(K, HD) - 0.5), rel=1e-12)
     for uw in (True, False):
         s9 = depth.sxx_eq9(xs, terms, np.full(3, HD), include_uw=uw)
         assert np.all(np.abs(s9 / s10 - 1) < 0.02), s9 / s10

@@ -1,5 +1,5 @@
-"""sphcli.validation.waves analysis on synthetic gauge files: H, L and the bound/free second-harmonic split are
-recovered from a known surface (no SPH run; < 1 s)."""
+"""sphcli.validation.waves analysis (with the fits of sphcli.analysis.waves) on synthetic gauge files: H, L and the
+bound/free second-harmonic split are recovered from a known surface (no SPH run; < 1 s)."""
 from __future__ import annotations
 
 import math
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from solver.waves import theory
-from sphcli.validation.waves import analyse_flume, harmonics
+from sphcli.analysis.waves import harmonics, standing_pattern, wave_energy
+from sphcli.validation.waves import analyse_flume, read_gauges
 
 H, T, D = 0.1, 1.5, 0.5
 
@@ -62,7 +63,6 @@ def test_harmonics_fit():
 def test_standing_pattern_nodes_and_antinodes(tmp_path, R, phi):
     # eta = a [cos(w t - k s) + R cos(w t + k s + phi)], s = x - x_wall: antinode where 2ks + phi = 0, i.e.
     # s = -phi/(2k); node a quarter wave length further from the wall; |a_r/a_i| = R; antinode height 2a(1+R)
-    from sphcli.validation.waves import read_gauges, standing_pattern
     k = theory.wave_number(T, D)
     w = 2 * math.pi / T
     a, xw = 0.04, 4.0
@@ -79,7 +79,6 @@ def test_standing_pattern_nodes_and_antinodes(tmp_path, R, phi):
 
 def test_wave_energy_is_variance_without_mean_level(tmp_path):
     # a sinusoid of amplitude a has var = a^2 / 2 whatever the mean level (a paddle left displaced shifts it)
-    from sphcli.validation.waves import read_gauges, wave_energy
     w = 2 * math.pi / T
     write_gauges(tmp_path, [1.0, 2.0], lambda x, t: -0.02 * (t > 0.1) + 0.03 * np.sin(w * t + x), tmax=12.0)
     assert wave_energy(read_gauges(tmp_path), 3.0, 12.0) == pytest.approx(0.03 ** 2 / 2, rel=2e-3)

@@ -34,7 +34,7 @@ from solver.waves import theory  # noqa: E402
 from sphcli.analysis.io import read_table  # noqa: E402
 from sphcli.io.atomic import atomic_write_text  # noqa: E402
 from sphcli.measure.csvio import read_measure_csv  # noqa: E402
-from sphcli.validation.waves import fit_wavenumber, harmonics, incident_reflected  # noqa: E402
+from sphcli.analysis.waves import fit_wavenumber, harmonics, incident_reflected  # noqa: E402
 
 DEPTH, H_TARGET, T_WAVE = 2.65, 0.55, 6.0
 FLAT_END = 32.86            # end of the flat bed (reconstructed profile)
@@ -57,7 +57,7 @@ def spatial_oscillation(x, H):
 
 def wave_length(t, etas, xs, T, t0):
     """Incident wave length and reflection from the first harmonics at xs over the whole periods after t0
-    (:func:`sphcli.validation.waves.fit_wavenumber` around linear theory)."""
+    (:func:`sphcli.analysis.waves.fit_wavenumber` around linear theory)."""
     sel = t >= t0
     n = int(np.floor((t[sel][-1] - t[sel][0]) / T))
     sel &= t < t[sel][0] + n * T                       # whole periods only

@@ -17,8 +17,9 @@ Sources (facts, not code):
   Altomare et al. (2017, Coast. Eng. 127:37-54) only when H L^2 / h^3 < 8 pi^2 / 3 (~26.3); that is the condition
   stated with Madsen's second-order generation (the second-order Stokes expansion stops being an ordered series
   near this value). DualSPHysics prints a warning, it does not stop; so do we.
-* Second-order Stokes surface elevation (Dean & Dalrymple 1991, eq. 11.38):
-  eta = H/2 cos(theta) + (pi H^2 / (8 L)) cosh(kh) (2 + cosh 2kh) / sinh^3(kh) cos(2 theta).
+* Second-order Stokes surface elevation (Dean & Dalrymple 1991, eq. 11.38), whose bound second harmonic
+  :func:`stokes2_amplitude` gives: eta = H/2 cos(theta) + (pi H^2 / (8 L)) cosh(kh) (2 + cosh 2kh) / sinh^3(kh)
+  cos(2 theta).
 * Iribarren (surf similarity) number xi = tan(alpha) / sqrt(H / L0), L0 = g T^2 / (2 pi) (Battjes 1974).
 """
 from __future__ import annotations
@@ -126,23 +127,6 @@ def stokes2_amplitude(H, k, depth):
     k = np.asarray(k, dtype=float)
     kh = k * np.asarray(depth, dtype=float)
     return k * np.asarray(H, dtype=float) ** 2 / 16.0 * np.cosh(kh) * (2.0 + np.cosh(2.0 * kh)) / np.sinh(kh) ** 3
-
-
-def stokes_elevation(x, t, H, T, depth, order: int = 1, phase: float = 0.0, g: float = G):
-    """Progressive regular-wave surface elevation travelling to +x, first or second order:
-    eta = H/2 cos(theta) + a2 cos(2 theta), theta = omega t - k x + phase.
-
-    The phase convention matches :class:`solver.waves.piston.PistonMotion`: a piston displacement
-    S/2 sin(omega t + phase) at x = 0 makes eta(0, t) = H/2 cos(omega t + phase) (the propagating mode is in phase
-    with the paddle velocity)."""
-    k = wave_number(T, depth, g)
-    theta = 2.0 * np.pi / T * np.asarray(t, dtype=float) - k * np.asarray(x, dtype=float) + phase
-    eta = 0.5 * H * np.cos(theta)
-    if order == 2:
-        eta = eta + stokes2_amplitude(H, k, depth) * np.cos(2.0 * theta)
-    elif order != 1:
-        raise ValueError(f"wave order must be 1 or 2, not {order}")
-    return eta
 
 
 def iribarren(slope, H, T, g: float = G):

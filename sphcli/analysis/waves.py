@@ -3,9 +3,15 @@
 * Zero-crossing waves: a wave runs from one zero up-crossing of eta - mean(eta) to the next; its height H is
   max - min inside it. Along a gauge line this gives the mean wave height H(x) with its standard deviation (as in
   Altomare et al. 2023, Coastal Eng. 104362, Fig. 3b/3d) and the crest and trough envelopes (max / min of eta).
-* Linear theory: dispersion sigma^2 = g k tanh(k h); energy density E = rho g H^2 / 8; n = (1 + 2kh/sinh 2kh)/2;
-  radiation stress (Longuet-Higgins & Stewart 1964, the paper's Eq. 10) S_xx = E (1/2 + 2kh/sinh 2kh) = E (2n - 1/2);
-  Eulerian onshore mass transport (volume flux above the trough) MT = E/(rho c) = g H^2 T / (8 L).
+* Linear theory (dispersion sigma^2 = g k tanh(k h) and n = (1 + 2kh/sinh 2kh)/2 from :mod:`solver.waves.theory`):
+  energy density E = rho g H^2 / 8; radiation stress (Longuet-Higgins & Stewart 1964, the paper's Eq. 10)
+  S_xx = E (1/2 + 2kh/sinh 2kh) = E (2n - 1/2); Eulerian onshore mass transport (volume flux above the trough)
+  MT = E/(rho c) = g H^2 T / (8 L).
+* Harmonic fits along a line of gauges (the piston-flume checks, the AWAS check, the CIEM figures): complex
+  amplitudes of the first and second harmonic by least squares (:func:`harmonics`); the first harmonics A1(x) split
+  into an incident and a reflected wave a_i e^{-ikx} + a_r e^{ikx} (:func:`incident_reflected`), k by a 1-D search
+  of the least residual (:func:`fit_wavenumber`) or from linear theory (:func:`standing_pattern`, against a wall);
+  the wave energy left in a record as the variance of eta (:func:`wave_energy`).
 """
 from __future__ import annotations
 
@@ -13,29 +19,18 @@ import math
 
 import numpy as np
 
-G = 9.81
+from solver.waves import theory
+
+G = theory.G
 
 
 def wavenumber(T: float, h: float, g: float = G) -> float:
-    """k from sigma^2 = g k tanh(k h) (Newton from the deep/shallow blend; converges to 1e-14)."""
-    s = 2 * math.pi / T
-    k = s * s / g / math.sqrt(math.tanh(s * s * h / g))
-    for _ in range(50):
-        f = g * k * math.tanh(k * h) - s * s
-        df = g * math.tanh(k * h) + g * k * h / math.cosh(k * h) ** 2
-        dk = f / df
-        k -= dk
-        if abs(dk) < 1e-14 * k:
-            break
-    return k
+    """k from sigma^2 = g k tanh(k h): :func:`solver.waves.theory.wave_number` (the one dispersion solver)."""
+    return theory.wave_number(T, h, g)
 
 
 def energy(H, rho=1000.0, g=G):
     return rho * g * np.asarray(H) ** 2 / 8.0
-
-
-def group_factor(k, h):
-    return 0.5 * (1.0 + 2 * k * h / np.sinh(2 * k * h))
 
 
 def sxx_linear(H, k, h, rho=1000.0, g=G):
@@ -106,3 +101,71 @@ def wave_height_stats(t, eta_columns, t0=None, t1=None):
         out["trough"].append(e.min() if len(e) else np.nan)
         out["eta_mean"].append(e.mean() if len(e) else np.nan)
     return {k: np.array(v) for k, v in out.items()}
+
+
+# ------------------------------------------------------------------------------ harmonic fits along a gauge line
+def harmonics(t, eta, omega):
+    """Complex amplitudes (A0, A1, A2) with eta ~ A0 + Re(A1 e^{i omega t}) + Re(A2 e^{2 i omega t})."""
+    M = np.column_stack([np.ones_like(t), np.cos(omega * t), -np.sin(omega * t), np.cos(2 * omega * t),
+                         -np.sin(2 * omega * t)])
+    c, *_ = np.linalg.lstsq(M, eta, rcond=None)
+    return c[0], c[1] + 1j * c[2], c[3] + 1j * c[4]
+
+
+def incident_reflected(xs, A1, k):
+    """Least-squares split of first-harmonic amplitudes A1(x) into a_i e^{-ikx} + a_r e^{ikx}:
+    (residual norm, a_i, a_r)."""
+    M = np.column_stack([np.exp(-1j * k * xs), np.exp(1j * k * xs)])
+    (ai, ar), *_ = np.linalg.lstsq(M, A1, rcond=None)
+    return float(np.linalg.norm(M @ np.array([ai, ar]) - A1)), ai, ar
+
+
+def fit_wavenumber(xs, A1, k0, span=0.15, n=601):
+    """The k in k0 (1 +- span) that minimises the :func:`incident_reflected` residual: a grid of n, then a
+    golden-section refinement around its best point."""
+    xs = np.asarray(xs, float)
+    A1 = np.asarray(A1)
+    resid = lambda kk: incident_reflected(xs, A1, kk)[0]  # noqa: E731
+    ks = np.linspace((1 - span) * k0, (1 + span) * k0, n)
+    j = int(np.argmin([resid(kk) for kk in ks]))
+    lo, hi = ks[max(j - 1, 0)], ks[min(j + 1, len(ks) - 1)]
+    for _ in range(40):
+        m1, m2 = lo + 0.382 * (hi - lo), lo + 0.618 * (hi - lo)
+        if resid(m1) < resid(m2):
+            hi = m2
+        else:
+            lo = m1
+    return 0.5 * (lo + hi)
+
+
+def wave_energy(g, ta, tb):
+    """Mean over gauges of the variance of eta over [ta, tb] (m^2): the wave energy per unit area / (rho g),
+    without the mean-level change (a paddle that ends up displaced changes the still-water level)."""
+    vals = []
+    for t, eta in g.values():
+        sel = (t >= ta) & (t <= tb)
+        if sel.sum() > 2:
+            vals.append(float(np.var(eta[sel])))
+    return float(np.mean(vals))
+
+
+def standing_pattern(g, T, depth, x_wall, ta, tb):
+    """Fit the first harmonic over [ta, tb] at every gauge by incident + reflected waves a_i e^{-iks} +
+    a_r e^{iks}, s = x - x_wall, with k of linear theory. Returns the antinode nearest the wall (x_wall -
+    arg(a_r/a_i)/(2k)), the first node (a quarter wave length further), the reflection coefficient |a_r/a_i| and
+    the fitted antinode height 2(|a_i| + |a_r|)."""
+    omega = 2 * math.pi / T
+    k = theory.wave_number(T, depth)
+    xs, A1 = [], []
+    for x, (t, eta) in g.items():
+        sel = (t >= ta) & (t <= tb)
+        if sel.sum() > 10:
+            xs.append(x)
+            A1.append(harmonics(t[sel], eta[sel], omega)[1])
+    xs, A1 = np.array(xs), np.array(A1)
+    _, ai, ar = incident_reflected(xs - x_wall, A1, k)
+    phi = float(np.angle(ar / ai))
+    x_anti = x_wall - phi / (2 * k)
+    return {"x_antinode": x_anti, "x_node": x_anti - math.pi / (2 * k), "reflection": float(abs(ar / ai)),
+            "antinode_fit": float(2 * (abs(ai) + abs(ar))), "L": 2 * math.pi / k,
+            "H_amp": 2 * np.abs(A1), "x": xs}

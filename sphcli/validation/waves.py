@@ -7,9 +7,9 @@
   from the end wall has not come back: t in [start + ramp*T + x/cg + T, (2 L_f - x)/cg - T/4] (least squares on
   1, cos/sin(omega t), cos/sin(2 omega t)). The first harmonics A1(x) are fitted by an incident and a reflected wave
   a_i e^{-ikx} + a_r e^{ikx} (the precursor of the reflection travels faster than cg, so a few % of it is in the
-  window); k minimises the residual (1-D search), L = 2 pi / k, H = 2 |a_i|. The second harmonic is split into bound
-  (wave number 2k) and free (the linear-dispersion wave number of 2 omega) parts, incident and reflected.
-  eta is measured from each gauge's own reading at t = 0.
+  window); k minimises the residual (1-D search), L = 2 pi / k, H = 2 |a_i| (the fits: :mod:`sphcli.analysis.waves`).
+  The second harmonic is split into bound (wave number 2k) and free (the linear-dispersion wave number of 2 omega)
+  parts, incident and reflected. eta is measured from each gauge's own reading at t = 0.
 * :func:`validate` (``python -m sphcli.validation.waves [dp ...]``): H and L errors and wall time per dp.
 * :func:`harmonic_check`: the free second harmonic with waveorder 1 and 2 (see ``HARMONIC_WAVE``).
 * :func:`awas_check` (benchmarks/bench_waves.py): a flume closed by a vertical wall; generation, then the paddle
@@ -29,6 +29,7 @@ from lxml import etree
 from solver.waves import theory
 
 from sphcli.analysis.io import plt_figure, save_png
+from sphcli.analysis.waves import fit_wavenumber, harmonics, incident_reflected, standing_pattern, wave_energy
 from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
 
@@ -129,40 +130,6 @@ def read_gauges(outdir) -> dict[float, tuple[np.ndarray, np.ndarray]]:
     return dict(sorted(out.items()))
 
 
-def harmonics(t, eta, omega):
-    """Complex amplitudes (A0, A1, A2) with eta ~ A0 + Re(A1 e^{i omega t}) + Re(A2 e^{2 i omega t})."""
-    M = np.column_stack([np.ones_like(t), np.cos(omega * t), -np.sin(omega * t), np.cos(2 * omega * t),
-                         -np.sin(2 * omega * t)])
-    c, *_ = np.linalg.lstsq(M, eta, rcond=None)
-    return c[0], c[1] + 1j * c[2], c[3] + 1j * c[4]
-
-
-def incident_reflected(xs, A1, k):
-    """Least-squares split of first-harmonic amplitudes A1(x) into a_i e^{-ikx} + a_r e^{ikx}:
-    (residual norm, a_i, a_r)."""
-    M = np.column_stack([np.exp(-1j * k * xs), np.exp(1j * k * xs)])
-    (ai, ar), *_ = np.linalg.lstsq(M, A1, rcond=None)
-    return float(np.linalg.norm(M @ np.array([ai, ar]) - A1)), ai, ar
-
-
-def fit_wavenumber(xs, A1, k0, span=0.15, n=601):
-    """The k in k0 (1 +- span) that minimises the :func:`incident_reflected` residual: a grid of n, then a
-    golden-section refinement around its best point."""
-    xs = np.asarray(xs, float)
-    A1 = np.asarray(A1)
-    resid = lambda kk: incident_reflected(xs, A1, kk)[0]  # noqa: E731
-    ks = np.linspace((1 - span) * k0, (1 + span) * k0, n)
-    j = int(np.argmin([resid(kk) for kk in ks]))
-    lo, hi = ks[max(j - 1, 0)], ks[min(j + 1, len(ks) - 1)]
-    for _ in range(40):
-        m1, m2 = lo + 0.382 * (hi - lo), lo + 0.618 * (hi - lo)
-        if resid(m1) < resid(m2):
-            hi = m2
-        else:
-            lo = m1
-    return 0.5 * (lo + hi)
-
-
 def analyse_flume(outdir, H, T, depth=DEPTH, flume=FLUME, ramp=1.0, start=0.0, tend=None,
                   wait_free=False) -> dict:
     """H, L and second-harmonic split from a piston-flume run (see the module docstring). With ``wait_free`` the
@@ -261,39 +228,6 @@ def harmonic_check(dp=0.02, workdir="validate_waves", threads=None, H=None, T=No
     ratio = res[2]["a2_free"] / max(res[1]["a2_free"], 1e-12)
     out(f"free second harmonic order 2 / order 1 = {ratio:.3f} (pass <= 0.5: {'yes' if ratio <= 0.5 else 'NO'})")
     return res, ratio
-
-
-def wave_energy(g, ta, tb):
-    """Mean over gauges of the variance of eta over [ta, tb] (m^2): the wave energy per unit area / (rho g),
-    without the mean-level change (a paddle that ends up displaced changes the still-water level)."""
-    vals = []
-    for t, eta in g.values():
-        sel = (t >= ta) & (t <= tb)
-        if sel.sum() > 2:
-            vals.append(float(np.var(eta[sel])))
-    return float(np.mean(vals))
-
-
-def standing_pattern(g, T, depth, x_wall, ta, tb):
-    """Fit the first harmonic over [ta, tb] at every gauge by incident + reflected waves a_i e^{-iks} +
-    a_r e^{iks}, s = x - x_wall, with k of linear theory. Returns the antinode nearest the wall (x_wall -
-    arg(a_r/a_i)/(2k)), the first node (a quarter wave length further), the reflection coefficient |a_r/a_i| and
-    the fitted antinode height 2(|a_i| + |a_r|)."""
-    omega = 2 * math.pi / T
-    k = theory.wave_number(T, depth)
-    xs, A1 = [], []
-    for x, (t, eta) in g.items():
-        sel = (t >= ta) & (t <= tb)
-        if sel.sum() > 10:
-            xs.append(x)
-            A1.append(harmonics(t[sel], eta[sel], omega)[1])
-    xs, A1 = np.array(xs), np.array(A1)
-    _, ai, ar = incident_reflected(xs - x_wall, A1, k)
-    phi = float(np.angle(ar / ai))
-    x_anti = x_wall - phi / (2 * k)
-    return {"x_antinode": x_anti, "x_node": x_anti - math.pi / (2 * k), "reflection": float(abs(ar / ai)),
-            "antinode_fit": float(2 * (abs(ai) + abs(ar))), "L": 2 * math.pi / k,
-            "H_amp": 2 * np.abs(A1), "x": xs}
 
 
 def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, periods=14, tail=None, flume=4.0,
