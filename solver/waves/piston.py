@@ -93,6 +93,10 @@ class PistonMotion:
         # without a ramp the signal need not start at 0 (phase != 0): offset it so the paddle starts where drawn
         self._offset = 0.0 if self.t_ramp > 0 else float(self._base(0.0)[0])
 
+    def max_excursion(self) -> float:
+        """Largest |displacement| the signal can reach: first plus second-order amplitude (gain included)."""
+        return abs(self.amp1) + abs(self.amp2)
+
     # -- scalar displacement along the direction ----------------------------------------------------------------
     def _local(self, t):
         """Local time, clamped to the active window [start, t_end]."""

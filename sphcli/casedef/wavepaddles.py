@@ -298,8 +298,8 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
     out = WavePaddles()
     seen = {}
     for c in children(elem):
-        if c.tag == "piston":
-            p = parse_piston(c, ctx, gravity=gravity)
+        if c.tag in GENERATORS:
+            p = GENERATORS[c.tag](c, ctx, gravity=gravity)
             if p.mkbound in seen:
                 raise ctx.error(c, f"mkbound {p.mkbound} already has a wave paddle (line {seen[p.mkbound]})")
             seen[p.mkbound] = c.sourceline
@@ -310,6 +310,14 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
         else:
             raise ctx.error(c, f"unknown wave paddle <{c.tag}>; expected <piston>")
     return out
+
+
+#: Wave generators by XML tag (see docs/how_to/wave_generator.md). A parser takes (element, Ctx, gravity=) and
+#: returns a paddle config with ``mkbound``, ``depth``, ``awas`` (or None), ``file``/``line`` and ``motion()``: an
+#: object with ``displacement(t)``, ``velocity(t)`` (scalars along ``direction``, a unit 3-vector) and
+#: ``max_excursion()``, which is all the run's motion coupling (:mod:`sphcli.run.motion`) uses. Registering a tag
+#: here is what makes it supported; the tags in PADDLE_NOT_SUPPORTED are refused by name.
+GENERATORS = {"piston": parse_piston}
 
 
 def check_paddles_move(paddles: WavePaddles, motion: "MotionDef") -> None:
