@@ -325,7 +325,7 @@ def check_motion(case, init, h=None, log=None, record_awas=False):
         ppos = init.pos[sel]
         _check_paddle_depth(p, pm, ppos, init.pos[is_fluid], dp, h)
         # the paddle's largest excursion must stay inside the domain
-        reach = abs(pm.amp1) + abs(pm.amp2)
+        reach = pm.max_excursion()
         if p.awas is not None:
             reach *= 2.0 if not p.awas.coefstroke else max(2.0, p.awas.coefstroke)
         for sign in (1.0, -1.0):
