@@ -106,20 +106,24 @@ def test_files_and_resolved_case(dambreak):
 
 
 def _read_vtk(path):
-    """Minimal legacy-VTK (binary polydata) reader: checks the structure ParaView expects."""
+    """Minimal legacy-VTK reader (binary unstructured grid of vertex cells): checks the structure ParaView expects."""
     b = path.read_bytes()
     lines = b.split(b"\n", 5)
     assert lines[0].startswith(b"# vtk DataFile Version") and lines[2] == b"BINARY"
-    assert lines[3] == b"DATASET POLYDATA"
+    assert lines[3] == b"DATASET UNSTRUCTURED_GRID"
     n = int(lines[4].split()[1])
     rest = lines[5]
     pos = np.frombuffer(rest, ">f4", 3 * n).reshape(n, 3)
     rest = rest[12 * n + 1:]
     head, rest = rest.split(b"\n", 1)
-    assert head == f"VERTICES {n} {2 * n}".encode()
+    assert head == f"CELLS {n} {2 * n}".encode()
     cells = np.frombuffer(rest, ">i4", 2 * n).reshape(n, 2)
     assert np.all(cells[:, 0] == 1) and np.array_equal(cells[:, 1], np.arange(n))
     rest = rest[8 * n + 1:]
+    head, rest = rest.split(b"\n", 1)
+    assert head == f"CELL_TYPES {n}".encode()
+    assert np.all(np.frombuffer(rest, ">i4", n) == 1)          # VTK_VERTEX
+    rest = rest[4 * n + 1:]
     head, rest = rest.split(b"\n", 1)
     assert head == f"POINT_DATA {n}".encode()
     fields = {}
@@ -147,6 +151,9 @@ def test_vtk_files(dambreak):
     assert len(pos) == 20000 and np.all(f["type"] == TYPE_FLUID) and f["idp"].min() == 1001
     pos, f = _read_vtk(out / "CaseDambreak2D_Bound.vtk")
     assert len(pos) == 1001 and np.all(f["rhop"] == 1000)
+    import meshio
+    m = meshio.read(out / "CaseDambreak2D_Fluid.vtk")          # one writer for every particle file: meshio reads it
+    assert m.points.shape == (20000, 3) and set(m.point_data) == {"idp", "mk", "type", "rhop", "vel"}
 
 
 def test_expressions_are_evaluated_in_output(tmp_path):

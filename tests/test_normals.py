@@ -138,6 +138,7 @@ def test_validation_reports_and_writes_vtk(tmp_path):
         validate_normals(pb, n, bd, pf, vtk_path=out)
     nbad = int((code != 0).sum())
     assert f"{nbad} of {len(pb)}" in str(e.value) and str(out) in str(e.value)
-    from sphcli.gencase.mesh import load_geometry  # noqa: F401  (the VTK reader is for meshes; check the text)
-    txt = out.read_text().splitlines()
-    assert txt[3] == "DATASET POLYDATA" and txt[4] == f"POINTS {nbad} double"
+    import meshio
+    m = meshio.read(out)                      # sphcli.io.vtk's particle file: binary unstructured grid of vertices
+    assert m.points.shape == (nbad, 3) and set(m.point_data) == {"normal", "bdist", "reason"}
+    assert np.array_equal(m.point_data["reason"].ravel(), code[code != 0])

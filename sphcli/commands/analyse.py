@@ -303,7 +303,7 @@ def vorticity(outdir, first, last, correct, savevtk, png):
     """Vorticity omega = dw/dx - du/dz (Eq. 7) of the fluid particles by the kernel gradient, to VTK."""
     from sphcli.io.bi4 import open_parts
     from sphcli.measure.core import TYPE_SETS, kernel_of, select
-    from sphcli.io.vtk_parts import write_vtk_points
+    from sphcli.io.vtk import write_particles_vtk
     pref = savevtk if savevtk is not None else (outdir if outdir.is_dir() else outdir.parent) / "particles" / \
         "Vorticity"
     n = 0
@@ -314,8 +314,8 @@ def vorticity(outdir, first, last, correct, savevtk, png):
         vol = d.mass()[sel] / d.rhop[sel]
         om = fields.vorticity_2d(pos, vel, vol, d.constants["h"], bool(d.constants.get("data2d")), correct,
                                  kernel=kernel_of(d.constants))
-        write_vtk_points(f"{pref}_{k:04d}.vtk", pos, {"Vorticity": om.astype(np.float32),
-                                                      "Vel": vel.astype(np.float32)}, f"vorticity part {k}")
+        write_particles_vtk(f"{pref}_{k:04d}.vtk", pos, {"Vorticity": om.astype(np.float32),
+                                                         "Vel": vel.astype(np.float32)}, f"vorticity part {k}")
         if png:
             plt, (fig, ax) = plt_figure(figsize=(10, 4))
             lim = np.percentile(np.abs(om), 99) if len(om) else 1.0

@@ -219,7 +219,8 @@ def gauge_cmd(outdir, xs, ys, zmins, zmaxs, gauge_file, dz, coefmass, onlytype, 
 @click.option("--novtk", is_flag=True, help="Only the PNG snapshots.")
 def partvtk_cmd(outdir, vars_, onlytype, onlymk, first, last, savevtk, png, color, novtk):
     """Write part files as VTK (legacy binary unstructured grid of vertices) for ParaView, and PNG snapshots."""
-    from sphcli.io.vtk_parts import PVARS, part_fields, write_png, write_vtk_points
+    from sphcli.io.vtk import write_particles_vtk
+    from sphcli.io.vtk_parts import PVARS, part_fields, write_png
     import re
     vlist = [v.lower() for v in re.split(r"[,\s]+", vars_.strip()) if v]
     for v in vlist:
@@ -233,8 +234,8 @@ def partvtk_cmd(outdir, vars_, onlytype, onlymk, first, last, savevtk, png, colo
         d = load()
         sel = core.select(d, types, mks)
         if not novtk:
-            write_vtk_points(f"{prefix}_{k:04d}.vtk", d.pos[sel], part_fields(d, sel, vlist),
-                             f"sphcli part {k} t={d.time:g}")
+            write_particles_vtk(f"{prefix}_{k:04d}.vtk", d.pos[sel], part_fields(d, sel, vlist),
+                                f"sphcli part {k} t={d.time:g}")
         if png:
             write_png(f"{prefix}_{k:04d}.png", d, sel, color)
         n += 1

@@ -29,11 +29,11 @@ Sources of normals:
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
 from sphcli.errors import UserError
+from sphcli.io.vtk import write_particles_vtk
 
 
 def ghost_vectors(normal: np.ndarray, bdist: np.ndarray) -> np.ndarray:
@@ -305,29 +305,6 @@ def check_normals(pos_bound, normal, bdist, pos_fluid, *, radius: float | None =
     return code
 
 
-def write_points_vtk(path, pos, point_data: dict) -> None:
-    """Legacy ASCII VTK polydata: one vertex per point; arrays (n,) as SCALARS, (n, 3) as VECTORS."""
-    pos = np.asarray(pos, float).reshape(-1, 3)
-    n = len(pos)
-    out = ["# vtk DataFile Version 3.0", "sphcli points", "ASCII", "DATASET POLYDATA", f"POINTS {n} double"]
-    out += [f"{x:.9g} {y:.9g} {z:.9g}" for x, y, z in pos]
-    out.append(f"VERTICES {n} {2 * n}")
-    out += [f"1 {i}" for i in range(n)]
-    if point_data and n:
-        out.append(f"POINT_DATA {n}")
-        for name, arr in point_data.items():
-            a = np.asarray(arr)
-            if a.ndim == 2:
-                out.append(f"VECTORS {name} double")
-                out += [" ".join(f"{v:.9g}" for v in row) for row in np.nan_to_num(a.astype(float))]
-            else:
-                typ = "int" if np.issubdtype(a.dtype, np.integer) else "double"
-                out.append(f"SCALARS {name} {typ} 1")
-                out.append("LOOKUP_TABLE default")
-                out += [str(int(v)) if typ == "int" else f"{float(v):.9g}" for v in np.nan_to_num(a.astype(float))]
-    Path(path).write_text("\n".join(out) + "\n")
-
-
 def validate_normals(pos_bound, normal, bdist, pos_fluid, *, vtk_path=None, radius=None, idp=None) -> None:
     """Raise :class:`UserError` naming the count (and the VTK file with the offenders, if ``vtk_path``) unless every
     normal is finite, unit, points to the fluid side and has bdist > 0."""
@@ -341,8 +318,8 @@ def validate_normals(pos_bound, normal, bdist, pos_fluid, *, vtk_path=None, radi
         data = {"normal": np.asarray(normal, float)[bad], "bdist": np.asarray(bdist, float)[bad],
                 "reason": code[bad]}
         if idp is not None:
-            data["idp"] = np.asarray(idp)[bad].astype(np.int64)
-        write_points_vtk(vtk_path, np.asarray(pos_bound, float)[bad], data)
+            data["idp"] = np.asarray(idp)[bad].astype(np.uint32)
+        write_particles_vtk(vtk_path, np.asarray(pos_bound, float)[bad], data, "sphcli mDBC normals to check")
         where = f"; they are written to {vtk_path} (point data: normal, bdist, reason 1-4)"
     p = np.asarray(pos_bound, float)[bad[0]]
     raise UserError(f"mDBC normals: {len(bad)} of {len(code)} boundary particles have bad normals ({counts}); "

@@ -1,5 +1,5 @@
-"""Part files to VTK (legacy binary unstructured grid of VTK_VERTEX cells, one per particle; ParaView and meshio
-read it) and quick PNG scatters."""
+"""``sph partvtk``'s point data of a part (:func:`part_fields`, written by :func:`sphcli.io.vtk.write_particles_vtk`)
+and quick PNG scatters."""
 from __future__ import annotations
 
 import numpy as np
@@ -29,34 +29,6 @@ def part_fields(d: PartData, sel: np.ndarray, vars_) -> dict:
         else:
             raise UserError(f"--vars: unknown variable {v!r} (known: {', '.join(PVARS)})")
     return out
-
-
-def write_vtk_points(path, pos, fields: dict, title="sphcli particles") -> None:
-    """Legacy VTK (binary, big-endian) UNSTRUCTURED_GRID of vertex cells with point data (scalars, 3-vectors)."""
-    pos = np.asarray(pos, dtype=">f4").reshape(-1, 3)
-    n = len(pos)
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as f:
-            f.write(f"# vtk DataFile Version 3.0\n{title}\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS {n} float\n".encode())
-            f.write(pos.tobytes())
-            f.write(f"\nCELLS {n} {2 * n}\n".encode())
-            conn = np.empty((n, 2), dtype=">i4")
-            conn[:, 0] = 1
-            conn[:, 1] = np.arange(n)
-            f.write(conn.tobytes())
-            f.write(f"\nCELL_TYPES {n}\n".encode())
-            f.write(np.ones(n, dtype=">i4").tobytes())
-            f.write(f"\nPOINT_DATA {n}\n".encode())
-            for name, arr in fields.items():
-                arr = np.asarray(arr)
-                kind = "int" if arr.dtype.kind in "iu" else "float"
-                data = arr.astype(">i4" if kind == "int" else ">f4")
-                if arr.ndim == 2 and arr.shape[1] == 3:
-                    f.write(f"VECTORS {name} {kind}\n".encode())
-                else:
-                    f.write(f"SCALARS {name} {kind} 1\nLOOKUP_TABLE default\n".encode())
-                f.write(data.tobytes())
-                f.write(b"\n")
 
 
 def write_png(path, d: PartData, sel, color="vel", title=None) -> None:
