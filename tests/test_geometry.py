@@ -50,7 +50,7 @@ def test_transform_lands_where_expected(tmp_path):
     assert np.allclose(gt.bounds, exp, atol=1e-12)
     lat = Lattice.from_definition(dp, (0, 0, 0), (0, 0, 0), (3, 3, 3))
     ijk = fill_nodes(gt, lat)
-    pos = lat.positions(ijk)
+    pos = lat.node_positions(ijk)
     # node bounding box within dp of the mesh's (the brief's tolerance)
     assert np.all(np.abs(pos.min(0) - exp[0]) <= dp) and np.all(np.abs(pos.max(0) - exp[1]) <= dp)
     # rotation order: x first then z. A point on +y rotated 90 about x goes to +z, then 90 about z stays on +z
@@ -141,7 +141,7 @@ def test_2d_bed_from_vtk_polyline(tmp_path):
     assert len(g.lines) == 40 and len(g.faces) == 0
     lat = Lattice.from_definition(dp, (0, 0, 0), (0, 0, -0.1), (4, 0, 0.5))
     ijk = geometry_nodes(g, lat).ijk
-    pos = lat.positions(ijk)
+    pos = lat.node_positions(ijk)
     zp = np.interp(pos[:, 0], x, z)
     from shapely.geometry import LineString, Point
     ls = LineString(np.column_stack([x, z]))
@@ -151,7 +151,7 @@ def test_2d_bed_from_vtk_polyline(tmp_path):
     assert len(np.unique(ijk[:, 0])) == 401
     # five layers below: the nodes span ~5 dp vertically under the profile, none above dp/2
     ijk5 = geometry_nodes(g, lat, layers=(0, -1, -2, -3, -4)).ijk
-    pos5 = lat.positions(ijk5)
+    pos5 = lat.node_positions(ijk5)
     zp5 = np.interp(pos5[:, 0], x, z)
     assert np.all(pos5[:, 2] - zp5 <= dp / 2 / np.cos(np.arctan(0.05 + 0.6)) + 1e-9)
     per_col = np.bincount(ijk5[:, 0] - ijk5[:, 0].min())
@@ -180,7 +180,7 @@ def test_profile_region_and_prism():
     lat = Lattice.from_definition(dp, (0, 0, 0), (0, 0, 0), (2, 0, 1))
     pts = [[0, 0.1], [2, 0.2]]
     ijk = profile_region_nodes(pts, lat)
-    pos = lat.positions(ijk)
+    pos = lat.node_positions(ijk)
     assert np.all(pos[:, 2] <= 0.1 + 0.05 * pos[:, 0] + 1e-9)
     pr = prism_geometry([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 0, 1], [1, 0, 1], [0, 1, 1]])
     assert pr.is_closed()

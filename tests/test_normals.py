@@ -75,7 +75,7 @@ def test_sloping_bed_normals(slope):
     x0, x1 = -0.5, 2.5          # the bed runs past the domain: no side walls in the solid region
     pts = [[x0, 0.05], [x1, 0.05 + slope * (x1 - x0)]]
     ijk = profile_region_nodes(pts, lat, layers=(0, -1, -2, -3, -4))
-    pb = lat.positions(ijk)
+    pb = lat.node_positions(ijk)
     n, bd = polygon_normals(pb, dp, solid=profile_solid(pts, -1.0))
     true = np.array([-slope, 0, 1]) / np.hypot(slope, 1)
     inner = (pb[:, 0] > 0.1) & (pb[:, 0] < 1.9)

@@ -49,8 +49,9 @@ from typing import Callable
 import numpy as np
 
 from sphcli.errors import NotSupportedError
-from sphcli.casedef.geometry import Canvas, Lattice
+from sphcli.casedef.geometry import Canvas
 from sphcli.casedef.xmlutil import Ctx, children, nearest
+from sphcli.gencase.nodes import Lattice
 
 Handler = Callable[[object, "DrawState"], None]
 HANDLERS: dict[str, Handler] = {}

@@ -32,16 +32,12 @@ import warnings
 from pathlib import Path
 
 from sphcli.errors import NotSupportedError
-from sphcli.gencase.lattice import Lattice as GeoLattice, geometry_nodes
+from sphcli.gencase.lattice import geometry_nodes
 from sphcli.gencase.mesh import GeometryError, Transform, apply_transform, load_geometry
 from sphcli.gencase.draw import register
 
 CHILDREN = {"drawscale", "drawrotate", "drawmove", "drawcenter", "depth", "polyselec", "layers"}
 POLYSELEC = {"points", "lines", "triangles", "quads", "otherpolys", "polygons"}
-
-
-def _geo_lattice(lat) -> GeoLattice:
-    return GeoLattice(lat.dp, lat.ref, lat.lo, lat.hi, bool(lat.data2d), float(lat.posy) if lat.data2d else None)
 
 
 def _rewrap(ctx, elem, exc: GeometryError):
@@ -95,14 +91,13 @@ def _drawfile(elem, state, kind: str):
         layers = [ctx.number(le, "vdp", t) for t in text.split(",")]
     lat = state.lattice
     try:
-        sel = geometry_nodes(geom, _geo_lattice(lat), fill=fill, layers=layers, element=elem.tag,
+        sel = geometry_nodes(geom, lat, fill=fill, layers=layers, element=elem.tag,
                              line=elem.sourceline)
     except GeometryError as exc:
         raise _rewrap(ctx, elem, exc) from None
     for w in sel.warnings:
         warnings.warn(f"{ctx.file}:{elem.sourceline} <{elem.tag}>: {w}", stacklevel=2)
-    ijk = sel.ijk
-    keys = lat.keys(ijk[:, 0], ijk[:, 1], ijk[:, 2])
+    keys = lat.ijk_keys(sel.ijk)
     n = state.paint(elem, keys, shape={"kind": "mesh", "geom": geom, "filled": bool(sel.filled),
                                        "layers": layers, "file": geom.path})
     report = getattr(state, "geometry_report", None)

@@ -1,10 +1,8 @@
 """Which lattice nodes a geometry covers: fill of closed meshes, surface bands with layers, 2D sections, profiles.
 
-The lattice (``<definition dp><pointref/><pointmin/><pointmax/>``) has its nodes at ``pointref + dp * (i, j, k)``
-for integer ``lo <= (i, j, k) <= hi``, with ``lo = ceil((pointmin - pointref)/dp)`` and ``hi = floor((pointmax -
-pointref)/dp)`` (1e-9 dp tolerance). It is 2D when ``pointmin.y == pointmax.y``: the particles then sit at that y,
-and every selection returns ``j = j2d`` (the index of that y when it is a lattice plane, else 0 -- use
-:meth:`Lattice.positions`, which puts 2D nodes at ``y2d`` exactly).
+The lattice is :class:`sphcli.gencase.nodes.Lattice` (nodes at ``pointref + dp * (i, j, k)``, ``lo <= (i, j, k) <=
+hi``). In 2D (``pointmin.y == pointmax.y``) the particles sit at that y, ``posy``, and every selection returns
+``j = j2d`` (0) -- :meth:`~sphcli.gencase.nodes.Lattice.node_positions` puts 2D nodes at ``posy`` exactly.
 
 All selections return ``(n, 3)`` int64 ``(i, j, k)`` arrays, unique, sorted (i, then j, then k). Rules:
 
@@ -22,7 +20,7 @@ All selections return ``(n, 3)`` int64 ``(i, j, k)`` arrays, unique, sorted (i, 
   rays nudged by ~3e-7 dp off the lattice columns so they never graze an edge) plus the nodes on its surface (within
   1e-6 dp), i.e. closed like ``drawbox`` solid: a cube of side L aligned with lattice planes gives (L/dp + 1)^3 nodes,
   one whose faces lie half-way between planes gives (L/dp)^3.
-* **2D**: a 3D mesh is cut by the plane y = y2d (:func:`section_y`) into segments; line segments (VTK LINES) are used
+* **2D**: a 3D mesh is cut by the plane y = posy (:func:`section_y`) into segments; line segments (VTK LINES) are used
   directly, projected onto x-z. Then the same rules in (x, z).
 
 Profiles without a mesh file (:func:`profile_to_polyline`, :func:`profile_region_nodes` for beds like DualSPHysics's
@@ -41,71 +39,13 @@ import numpy as np
 
 from sphcli.gencase import mesh_kernels as K
 from sphcli.gencase.mesh import Geometry, GeometryError, require_closed
+from sphcli.gencase.nodes import Lattice
+
+__all__ = ["Lattice", "NodeSelection", "Polyline2D", "extrude_profile", "fill_nodes", "geometry_nodes",
+           "lines_polyline", "open_ends", "polygon_fill_nodes", "polyline_nodes", "prism_geometry",
+           "profile_region_nodes", "profile_to_polyline", "section_y", "surface_nodes"]
 
 ON_SURFACE = 1e-6        # dp: a node this close to the surface is on it (counts as inside for a fill)
-
-
-@dataclass
-class Lattice:
-    dp: float
-    pointref: np.ndarray
-    lo: np.ndarray
-    hi: np.ndarray
-    twod: bool = False
-    y2d: float | None = None
-
-    def __post_init__(self):
-        self.pointref = np.asarray(self.pointref, dtype=float)
-        self.lo = np.asarray(self.lo, dtype=np.int64)
-        self.hi = np.asarray(self.hi, dtype=np.int64)
-        if not (self.dp > 0 and math.isfinite(self.dp)):
-            raise GeometryError(f"dp must be a positive number, got {self.dp}")
-
-    @classmethod
-    def from_definition(cls, dp, pointref, pointmin, pointmax) -> "Lattice":
-        pref, pmin, pmax = (np.asarray(a, dtype=float) for a in (pointref, pointmin, pointmax))
-        lo = np.ceil((pmin - pref) / dp - 1e-9).astype(np.int64)
-        hi = np.floor((pmax - pref) / dp + 1e-9).astype(np.int64)
-        twod = bool(pmin[1] == pmax[1])
-        y2d = None
-        if twod:
-            y2d = float(pmin[1])
-            jf = (y2d - pref[1]) / dp
-            j = int(round(jf)) if abs(jf - round(jf)) < 1e-9 else 0
-            lo[1] = hi[1] = j
-        return cls(float(dp), pref, lo, hi, twod, y2d)
-
-    @property
-    def j2d(self) -> int:
-        return int(self.lo[1])
-
-    @property
-    def shape(self) -> tuple:
-        return tuple(int(x) for x in (self.hi - self.lo + 1))
-
-    @property
-    def count(self) -> int:
-        return int(np.prod(np.maximum(self.hi - self.lo + 1, 0)))
-
-    def to_units(self, pts) -> np.ndarray:
-        return (np.asarray(pts, dtype=float) - self.pointref) / self.dp
-
-    def positions(self, ijk) -> np.ndarray:
-        p = self.pointref + self.dp * np.asarray(ijk, dtype=float).reshape(-1, 3)
-        if self.twod:
-            p[:, 1] = self.y2d
-        return p
-
-    def linear(self, ijk) -> np.ndarray:
-        ijk = np.asarray(ijk, dtype=np.int64).reshape(-1, 3) - self.lo
-        n = self.hi - self.lo + 1
-        return (ijk[:, 0] * n[1] + ijk[:, 1]) * n[2] + ijk[:, 2]
-
-    def from_linear(self, lin) -> np.ndarray:
-        n = self.hi - self.lo + 1
-        k = lin % n[2]
-        ij = lin // n[2]
-        return np.column_stack([ij // n[1], ij % n[1], k]) + self.lo
 
 
 @dataclass
@@ -176,15 +116,15 @@ def _tri_signed(geom: Geometry, lat: Lattice, radius: float):
         K.tri_band, len(tri), (tri, lat.lo, lat.hi, float(radius)),
         (np.int64, np.int64, np.int64, np.float64, np.float64, np.float64))
     ijk = np.column_stack([oi, oj, ok])
-    keys, d, s = _best_per_node(lat.linear(ijk), od, os, oc)
+    keys, d, s = _best_per_node(lat.ijk_keys(ijk), od, os, oc)
     sd = np.where(s < 0, -d, d)
-    return lat.from_linear(keys), sd
+    return lat.key_ijk(keys), sd
 
 
 def surface_nodes(geom: Geometry, lat: Lattice, layers=None) -> np.ndarray:
     """3D: nodes of the surface layers of the triangles (rules in the module docstring) and within dp/2 of the line
-    segments. In a 2D lattice, the mesh is sectioned at y2d first (see :func:`geometry_nodes`)."""
-    if lat.twod:
+    segments. In a 2D lattice, the mesh is sectioned at posy first (see :func:`geometry_nodes`)."""
+    if lat.data2d:
         return geometry_nodes(geom, lat, fill=False, layers=layers).ijk
     layers = _parse_layers(layers)
     parts = []
@@ -228,10 +168,10 @@ def _pair_fill(cols: np.ndarray, z: np.ndarray, klo: int, khi: int, what: str):
 
 def fill_nodes(geom: Geometry, lat: Lattice, *, element=None, line=None) -> np.ndarray:
     """Nodes inside or on a closed mesh. Raises :class:`GeometryError` (with a boundary edge's coordinates) if the
-    mesh is open. 2D lattices: the mesh's section at y2d is filled (:func:`polygon_fill_nodes`)."""
+    mesh is open. 2D lattices: the mesh's section at posy is filled (:func:`polygon_fill_nodes`)."""
     require_closed(geom, element=element, line=line)
-    if lat.twod:
-        poly = section_y(geom, lat.y2d)
+    if lat.data2d:
+        poly = section_y(geom, lat.posy)
         return polygon_fill_nodes(poly, lat, element=element, line=line)
     tri = np.ascontiguousarray(lat.to_units(geom.triangles))
     oi, oj, oz = K.run_two_pass(K.tri_column_hits, len(tri), (tri, lat.lo, lat.hi),
@@ -337,7 +277,7 @@ def _lat2(lat: Lattice):
 
 def _seg_signed(poly: Polyline2D, lat: Lattice, radius: float):
     lo2, hi2 = _lat2(lat)
-    seg = np.ascontiguousarray((poly.segs - lat.pointref[[0, 2]]) / lat.dp)
+    seg = np.ascontiguousarray((poly.segs - lat.ref[[0, 2]]) / lat.dp)
     if len(seg) == 0:
         return np.zeros((0, 2), np.int64), np.zeros(0)
     nrm = poly.normals if poly.normals is not None else np.zeros((len(seg), 2))
@@ -380,7 +320,7 @@ def polygon_fill_nodes(poly: Polyline2D, lat: Lattice, *, element=None, line=Non
                             "mode=\"face\" to make only surface particles.", file=poly.path, element=element,
                             line=line)
     lo2, hi2 = _lat2(lat)
-    seg = np.ascontiguousarray((poly.segs - lat.pointref[[0, 2]]) / lat.dp)
+    seg = np.ascontiguousarray((poly.segs - lat.ref[[0, 2]]) / lat.dp)
     oi, oz = K.run_two_pass(K.seg2_column_hits, len(seg), (seg, lo2, hi2), (np.int64, np.float64))
     cc, kk = _pair_fill(oi, oz, int(lo2[1]), int(hi2[1]), name)
     ik_on, sd = _seg_signed(Polyline2D(poly.segs, None), lat, ON_SURFACE)
@@ -403,7 +343,7 @@ def geometry_nodes(geom: Geometry, lat: Lattice, *, fill: bool | None = None, la
     ``fill``: True -> must fill (open mesh: :class:`GeometryError` saying where the hole is); False -> surface only;
     None (our default for ``setdrawmode full/solid``) -> fill when the mesh is closed, else surface only with a
     warning naming the hole. Surface layers (``layers``; default layer 0) are added to a surface drawing, and to a
-    fill only when given explicitly (the fill already holds the nodes on the surface). 2D lattices use the section at y2d
+    fill only when given explicitly (the fill already holds the nodes on the surface). 2D lattices use the section at posy
     plus the line segments projected on x-z.
     """
     warn = []
@@ -415,8 +355,8 @@ def geometry_nodes(geom: Geometry, lat: Lattice, *, fill: bool | None = None, la
         except GeometryError as exc:
             warn.append(exc.message.replace("cannot be filled (fill)", "is drawn as surface only"))
     parts = []
-    if lat.twod:
-        poly = section_y(geom, lat.y2d) if len(geom.faces) else None
+    if lat.data2d:
+        poly = section_y(geom, lat.posy) if len(geom.faces) else None
         if poly is not None and len(poly.segs):
             if not do_fill or layers is not None:
                 parts.append(polyline_nodes(poly, lat, layers))
@@ -448,22 +388,22 @@ def profile_region_nodes(points, lat: Lattice, *, zbottom: float | None = None, 
     xz = p[:, [0, 2]] if p.shape[1] == 3 else p
     if len(xz) < 2 or np.any(np.diff(xz[:, 0]) < 0):
         raise GeometryError("a bed profile needs at least two points with x increasing")
-    zb = lat.pointref[2] + lat.dp * (lat.lo[2] - 1) if zbottom is None else float(zbottom)
+    zb = lat.ref[2] + lat.dp * (lat.lo[2] - 1) if zbottom is None else float(zbottom)
     poly = profile_to_polyline(np.vstack([xz, [[xz[-1, 0], zb], [xz[0, 0], zb]]]), closed=True)
     if layers is not None:
         prof = profile_to_polyline(xz)
-        if lat.twod:
+        if lat.data2d:
             return polyline_nodes(prof, lat, layers)
         ik = polyline_nodes(prof, _as2d(lat), layers)
     else:
-        ik = polygon_fill_nodes(poly, _as2d(lat)) if not lat.twod else None
-        if lat.twod:
+        ik = polygon_fill_nodes(poly, _as2d(lat)) if not lat.data2d else None
+        if lat.data2d:
             return polygon_fill_nodes(poly, lat)
     # 3D: repeat the (i, k) pattern over the j range
     j0, j1 = int(lat.lo[1]), int(lat.hi[1])
     if yrange is not None:
-        j0 = max(j0, int(math.ceil((yrange[0] - lat.pointref[1]) / lat.dp - K.TOL)))
-        j1 = min(j1, int(math.floor((yrange[1] - lat.pointref[1]) / lat.dp + K.TOL)))
+        j0 = max(j0, int(math.ceil((yrange[0] - lat.ref[1]) / lat.dp - K.TOL)))
+        j1 = min(j1, int(math.floor((yrange[1] - lat.ref[1]) / lat.dp + K.TOL)))
     js = np.arange(j0, j1 + 1, dtype=np.int64)
     out = np.column_stack([np.repeat(ik[:, 0], len(js)), np.tile(js, len(ik)), np.repeat(ik[:, 2], len(js))])
     return _unique_ijk(out)
@@ -472,7 +412,7 @@ def profile_region_nodes(points, lat: Lattice, *, zbottom: float | None = None, 
 def _as2d(lat: Lattice) -> Lattice:
     lo, hi = lat.lo.copy(), lat.hi.copy()
     lo[1] = hi[1] = 0
-    return Lattice(lat.dp, lat.pointref, lo, hi, True, float(lat.pointref[1]))
+    return Lattice.from_indices(lat.dp, lat.ref, lo, hi, True, float(lat.ref[1]))
 
 
 def extrude_profile(points, vector, closed: bool = False, path=None) -> Geometry:

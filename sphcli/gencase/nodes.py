@@ -1,0 +1,161 @@
+"""GenCase's particle lattice: ``<definition dp><pointref/><pointmin/><pointmax/>`` and the index arithmetic of its
+nodes, the one lattice that the draw commands (:mod:`sphcli.gencase.draw`) and the mesh selections
+(:mod:`sphcli.gencase.lattice`) share.
+
+Nodes sit at pointref + dp (i, j, k) for integers lo <= (i, j, k) <= hi, lo = ceil((pointmin - pointref)/dp) and
+hi = floor((pointmax - pointref)/dp), with a tolerance of :data:`EPS` dp: a node within 1e-6 dp of a limit is
+inside. The case is 2D when pointmin.y == pointmax.y; the lattice then has the single plane j = 0 at
+y = pointmin.y (DualSPHysics's ``data2dposy``), whether or not that y is a lattice plane.
+
+A node key packs its indices relative to ``lo``: key = ((i - lo_i) ny + (j - lo_j)) nz + (k - lo_k), so sorting by
+key orders nodes x-slowest, z-fastest, which is also the order GenCase numbers particles inside an mk block.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sphcli.gencase.mesh import GeometryError
+
+EPS = 1e-6          # tolerance in lattice units: a node within 1e-6 dp of a shape's limit is inside it
+
+
+@dataclass
+class Definition:
+    """The numbers of ``<geometry><definition>`` (``line``: where it stands in the case XML)."""
+    dp: float
+    pointref: tuple
+    pointmin: tuple
+    pointmax: tuple
+    line: int | None = None
+
+    @property
+    def data2d(self) -> bool:
+        return self.pointmin[1] == self.pointmax[1]
+
+    @property
+    def data2dposy(self) -> float:
+        return self.pointmin[1]
+
+
+class Lattice:
+    """The nodes of a :class:`Definition`: ``dp``, ``ref`` (pointref), index bounds ``lo``/``hi`` (int64, inclusive),
+    ``data2d`` and ``posy`` (the y of a 2D lattice's plane)."""
+
+    def __init__(self, d: Definition):
+        lo = np.array([math.ceil((d.pointmin[a] - d.pointref[a]) / d.dp - EPS) for a in range(3)], dtype=np.int64)
+        hi = np.array([math.floor((d.pointmax[a] - d.pointref[a]) / d.dp + EPS) for a in range(3)], dtype=np.int64)
+        if d.data2d:
+            lo[1] = hi[1] = 0
+        self._set(d.dp, d.pointref, lo, hi, d.data2d, d.data2dposy)
+
+    @classmethod
+    def from_definition(cls, dp, pointref, pointmin, pointmax) -> "Lattice":
+        return cls(Definition(dp, tuple(pointref), tuple(pointmin), tuple(pointmax)))
+
+    @classmethod
+    def from_indices(cls, dp, pointref, lo, hi, data2d: bool, posy: float) -> "Lattice":
+        """A lattice given by its index bounds (e.g. a 2D slice of a 3D one)."""
+        lat = cls.__new__(cls)
+        lat._set(dp, pointref, lo, hi, data2d, posy)
+        return lat
+
+    def _set(self, dp, pointref, lo, hi, data2d, posy):
+        if not (dp > 0 and math.isfinite(dp)):
+            raise GeometryError(f"dp must be a positive number, got {dp}")
+        self.dp = float(dp)
+        self.ref = np.array(pointref, dtype=np.float64)
+        self.lo = np.array(lo, dtype=np.int64)
+        self.hi = np.array(hi, dtype=np.int64)
+        self.data2d = bool(data2d)
+        self.posy = float(posy)
+
+    @property
+    def shape(self) -> np.ndarray:
+        """Nodes per axis (0 where the domain holds none)."""
+        return np.maximum(self.hi - self.lo + 1, 0)
+
+    @property
+    def j2d(self) -> int:
+        """The j index of a 2D lattice's plane."""
+        return int(self.lo[1])
+
+    # node index <-> coordinate ---------------------------------------------------------------------------------
+    def index_range(self, axis: int, vmin: float, vmax: float) -> tuple[int, int]:
+        """Inclusive node index range covering [vmin, vmax] on an axis, clipped to the domain (may be empty)."""
+        if self.data2d and axis == 1:
+            inside = vmin - EPS * self.dp <= self.posy <= vmax + EPS * self.dp
+            return (0, 0) if inside else (1, 0)
+        a = math.ceil((vmin - self.ref[axis]) / self.dp - EPS)
+        b = math.floor((vmax - self.ref[axis]) / self.dp + EPS)
+        return max(a, int(self.lo[axis])), min(b, int(self.hi[axis]))
+
+    def plane_index(self, axis: int, v: float) -> int | None:
+        """Index of the lattice plane nearest to coordinate v on an axis (None if outside the domain).
+
+        A face of a shape that does not lie on the lattice is snapped to the nearest lattice plane."""
+        if self.data2d and axis == 1:
+            return 0 if abs(v - self.posy) <= EPS * self.dp else None
+        i = math.floor((v - self.ref[axis]) / self.dp + 0.5)
+        return i if self.lo[axis] <= i <= self.hi[axis] else None
+
+    def node_index(self, p) -> tuple[int, int, int]:
+        """Nearest node to a point (indices may fall outside the domain)."""
+        out = []
+        for a in range(3):
+            if self.data2d and a == 1:
+                out.append(0)
+            else:
+                out.append(math.floor((p[a] - self.ref[a]) / self.dp + 0.5))
+        return tuple(out)
+
+    def in_domain(self, ijk) -> bool:
+        return all(self.lo[a] <= ijk[a] <= self.hi[a] for a in range(3))
+
+    def to_units(self, pts) -> np.ndarray:
+        """Points in lattice units, (p - pointref) / dp (node (i, j, k) sits at (i, j, k))."""
+        return (np.asarray(pts, dtype=float) - self.ref) / self.dp
+
+    # keys ------------------------------------------------------------------------------------------------------
+    def keys(self, i, j, k) -> np.ndarray:
+        ny, nz = int(self.shape[1]), int(self.shape[2])
+        return ((np.asarray(i, np.int64) - self.lo[0]) * ny + (np.asarray(j, np.int64) - self.lo[1])) * nz \
+            + (np.asarray(k, np.int64) - self.lo[2])
+
+    def unkey(self, keys: np.ndarray):
+        ny, nz = int(self.shape[1]), int(self.shape[2])
+        k = keys % nz
+        ij = keys // nz
+        return ij // ny + self.lo[0], ij % ny + self.lo[1], k + self.lo[2]
+
+    def ijk_keys(self, ijk) -> np.ndarray:
+        """Keys of an (n, 3) array of node indices."""
+        ijk = np.asarray(ijk, dtype=np.int64).reshape(-1, 3)
+        return self.keys(ijk[:, 0], ijk[:, 1], ijk[:, 2])
+
+    def key_ijk(self, keys) -> np.ndarray:
+        """(n, 3) node indices of keys."""
+        return np.column_stack(self.unkey(np.asarray(keys, np.int64)))
+
+    def positions(self, keys: np.ndarray) -> np.ndarray:
+        """Coordinates of the nodes of ``keys`` (a 2D lattice's at y = posy)."""
+        return self.node_positions(self.key_ijk(keys))
+
+    def node_positions(self, ijk) -> np.ndarray:
+        """Coordinates of an (n, 3) array of node indices (a 2D lattice's at y = posy)."""
+        ijk = np.asarray(ijk).reshape(-1, 3)
+        pos = np.empty((len(ijk), 3), dtype=np.float64)
+        pos[:, 0] = self.ref[0] + ijk[:, 0] * self.dp
+        pos[:, 1] = self.posy if self.data2d else self.ref[1] + ijk[:, 1] * self.dp
+        pos[:, 2] = self.ref[2] + ijk[:, 2] * self.dp
+        return pos
+
+    def block_keys(self, ranges) -> np.ndarray:
+        """Keys of every node in a box of inclusive index ranges ((i0,i1),(j0,j1),(k0,k1)); empty if any is empty."""
+        if any(b < a for a, b in ranges):
+            return np.empty(0, dtype=np.int64)
+        axes = [np.arange(a, b + 1, dtype=np.int64) for a, b in ranges]
+        i, j, k = np.meshgrid(*axes, indexing="ij")
+        return self.keys(i.ravel(), j.ravel(), k.ravel())
