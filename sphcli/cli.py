@@ -31,13 +31,7 @@ def cli():
 
 def _register():
     for name in COMMAND_MODULES:
-        try:
-            mod = importlib.import_module(name)
-        except ModuleNotFoundError as exc:   # a command module not written yet
-            if exc.name == name:
-                continue
-            raise
-        for cmd in getattr(mod, "COMMANDS", []):
+        for cmd in importlib.import_module(name).COMMANDS:
             cli.add_command(cmd)
 
 

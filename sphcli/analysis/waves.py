@@ -44,6 +44,16 @@ def mass_transport_linear(H, T, k, rho=1000.0, g=G):
     return energy(H, rho, g) / (rho * c)
 
 
+def _window(t, t0, t1):
+    """Mask of t0 <= t <= t1 (an open end where None)."""
+    sel = np.ones(len(t), bool)
+    if t0 is not None:
+        sel &= t >= t0
+    if t1 is not None:
+        sel &= t <= t1
+    return sel
+
+
 def zero_crossing_waves(t, eta, t0: float | None = None, t1: float | None = None, kind: str = "up"):
     """Individual waves between successive zero up- (or down-) crossings of eta - mean.
 
@@ -51,11 +61,7 @@ def zero_crossing_waves(t, eta, t0: float | None = None, t1: float | None = None
     """
     t = np.asarray(t, float)
     eta = np.asarray(eta, float)
-    sel = np.ones(len(t), bool)
-    if t0 is not None:
-        sel &= t >= t0
-    if t1 is not None:
-        sel &= t <= t1
+    sel = _window(t, t0, t1)
     t, eta = t[sel], eta[sel]
     if len(t) < 3:
         return (np.zeros(0),) * 4
@@ -84,11 +90,7 @@ def wave_height_stats(t, eta_columns, t0=None, t1=None):
     if eta_columns.ndim == 1:
         eta_columns = eta_columns[:, None]
     t = np.asarray(t, float)
-    sel = np.ones(len(t), bool)
-    if t0 is not None:
-        sel &= t >= t0
-    if t1 is not None:
-        sel &= t <= t1
+    sel = _window(t, t0, t1)
     out = {k: [] for k in ("H_mean", "H_std", "n_waves", "T_mean", "crest", "trough", "eta_mean")}
     for j in range(eta_columns.shape[1]):
         H, P, _, _ = zero_crossing_waves(t, eta_columns[:, j], t0, t1)

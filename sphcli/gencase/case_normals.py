@@ -35,9 +35,8 @@ import numpy as np
 
 from sphcli.errors import NotSupportedError, UserError
 from sphcli.gencase import normals as N
+from sphcli.gencase.draw import FACES
 from sphcli.gencase.shapes import owners
-
-FACE_SIDES = {"bottom": (2, 0), "top": (2, 1), "left": (0, 0), "right": (0, 1), "front": (1, 0), "back": (1, 1)}
 
 
 def wants_mdbc(case) -> bool:
@@ -59,7 +58,7 @@ def _tank_box(pb, sh, dp, twod):
     dmin = min(layers)
     lo, hi = lo - dmin * dp, hi + dmin * dp
     if not isinstance(sh["fill"], str):                 # a list of faces: the others are open
-        for name, (a, side) in FACE_SIDES.items():
+        for name, (a, side) in FACES.items():
             if name not in sh["fill"]:
                 if side == 0:
                     lo[a] = -np.inf

@@ -3,7 +3,8 @@
 Implemented here (DualSPHysics element -> handler):
 
 * ``setmkbound mk`` / ``setmkfluid mk`` / ``setmkvoid``: the mk painted by later commands (mk numbers follow
-  ``<mkconfig>``: bound mk = mkbound + fluidcount + 1, fluid mk = mkfluid + 1; void erases nodes).
+  ``<mkconfig>``, :class:`sphcli.casedef.mk.MkConfig`: bound mk = mkbound + fluidcount + 1, fluid mk = mkfluid + 1;
+  void erases nodes).
 * ``setdrawmode mode="full|solid|face|wire"`` and ``setshapemode`` (accepted; shape mode only matters to
   ``shapeout``, which we do not support yet).
 * ``drawbox``: ``<boxfill>`` ``solid`` | ``all`` | a ``|`` list of faces (bottom top left right front back:
@@ -29,7 +30,7 @@ Our choices where DualSPHysics's behaviour is not spelled out (documented so a u
 
 Adding a command (e.g. ``drawfilestl``) from another module::
 
-    # sphcli/casedef/cmd_stl.py
+    # sphcli/gencase/draw_mesh.py
     from sphcli.gencase.draw import register
 
     @register("drawfilestl")
@@ -37,7 +38,7 @@ Adding a command (e.g. ``drawfilestl``) from another module::
         keys = ...                           # int64 node keys, from state.lattice (keys(), block_keys(), ...)
         state.paint(elem, keys)              # paints with the current mk, last writer wins
 
-and list the module in ``PLUGIN_MODULES`` below (it is imported when present). Registering a name removes it from
+and list the module in ``PLUGIN_MODULES`` below (imported at the end of this one). Registering a name removes it from
 ``NOT_SUPPORTED``. Raise ``state.ctx.error(elem, "...")`` for a user mistake so the message carries file and line.
 """
 from __future__ import annotations
@@ -50,6 +51,7 @@ import numpy as np
 
 from sphcli.errors import NotSupportedError
 from sphcli.casedef.geometry import Canvas
+from sphcli.casedef.mk import MkConfig
 from sphcli.casedef.xmlutil import Ctx, children, nearest
 from sphcli.gencase.nodes import Lattice
 
@@ -68,6 +70,7 @@ NOT_SUPPORTED = {
 }
 PLUGIN_MODULES: list[str] = ["sphcli.gencase.draw_mesh"]     # drawfilestl / drawfileply / drawfilevtk
 
+# box faces by their boxfill name: (axis, side), side 0 the low end of the axis, 1 the high end
 FACES = {"bottom": (2, 0), "top": (2, 1), "left": (0, 0), "right": (0, 1), "front": (1, 0), "back": (1, 1)}
 DRAWMODES = ("full", "solid", "face", "wire")
 
@@ -78,12 +81,6 @@ def register(name: str):
         NOT_SUPPORTED.discard(name)
         return fn
     return deco
-
-
-@dataclass
-class MkConfig:
-    boundcount: int = 240
-    fluidcount: int = 9
 
 
 @dataclass
@@ -115,9 +112,6 @@ class DrawState:
                             "keys": np.asarray(keys, np.int64), "shape": shape})
         return n
 
-    def is_fluid_mk(self, mk: int) -> bool:
-        return 1 <= mk <= self.mkconfig.fluidcount
-
 
 def run_mainlist(mainlist, state: DrawState) -> None:
     known = set(HANDLERS) | NOT_SUPPORTED
@@ -133,22 +127,23 @@ def run_mainlist(mainlist, state: DrawState) -> None:
 # ---------------------------------------------------------------------------------------------------------------
 # state commands
 
+def _set_mk(elem, state: DrawState, count_name: str, to_mk) -> None:
+    """The current mk from ``mk`` (an mkbound or mkfluid number, 0 .. ``<mkconfig count_name>`` - 1)."""
+    m = state.ctx.int_attr(elem, "mk", required=True)
+    count = getattr(state.mkconfig, count_name)
+    if not 0 <= m < count:
+        raise state.ctx.error(elem, f"mk={m} is outside 0..{count - 1} (<mkconfig {count_name}={count}>)")
+    state.mk = to_mk(m)
+
+
 @register("setmkbound")
 def _setmkbound(elem, state: DrawState):
-    m = state.ctx.int_attr(elem, "mk", required=True)
-    if not 0 <= m < state.mkconfig.boundcount:
-        raise state.ctx.error(elem, f"mk={m} is outside 0..{state.mkconfig.boundcount - 1} "
-                                    f"(<mkconfig boundcount={state.mkconfig.boundcount}>)")
-    state.mk = m + state.mkconfig.fluidcount + 1
+    _set_mk(elem, state, "boundcount", state.mkconfig.bound_mk)
 
 
 @register("setmkfluid")
 def _setmkfluid(elem, state: DrawState):
-    m = state.ctx.int_attr(elem, "mk", required=True)
-    if not 0 <= m < state.mkconfig.fluidcount:
-        raise state.ctx.error(elem, f"mk={m} is outside 0..{state.mkconfig.fluidcount - 1} "
-                                    f"(<mkconfig fluidcount={state.mkconfig.fluidcount}>)")
-    state.mk = m + 1
+    _set_mk(elem, state, "fluidcount", state.mkconfig.fluid_mk)
 
 
 @register("setmkvoid")
@@ -303,8 +298,4 @@ def _fillbox(elem, state: DrawState):
 
 
 for _mod in PLUGIN_MODULES:
-    try:
-        importlib.import_module(_mod)
-    except ModuleNotFoundError as _exc:      # a command module not written yet
-        if _exc.name != _mod:
-            raise
+    importlib.import_module(_mod)

@@ -22,8 +22,8 @@ Transform order: scale, rotate x then y then z, move, whatever the order of the 
   added to the fill or the surface; without it a surface drawing is layer 0 (the nodes within dp/2).
 * 2D cases: the mesh is cut by the plane y = pointmin.y; VTK LINES are used as a polyline in x-z directly.
 
-Each command's node count goes to the draw log; ``state.geometry_report`` gets one line per file
-(``"<file>: <triangles> triangles, <lines> lines -> <n> nodes (filled|surface)"``).
+Each command's node count goes to the draw log, its geometry to the paint's shape (the gencase report, the mDBC
+normals).
 ``advanced="true"`` is accepted (our fill needs no mode switch); ``<depth>`` is not supported (use ``<layers>``).
 """
 from __future__ import annotations
@@ -98,14 +98,8 @@ def _drawfile(elem, state, kind: str):
     for w in sel.warnings:
         warnings.warn(f"{ctx.file}:{elem.sourceline} <{elem.tag}>: {w}", stacklevel=2)
     keys = lat.ijk_keys(sel.ijk)
-    n = state.paint(elem, keys, shape={"kind": "mesh", "geom": geom, "filled": bool(sel.filled),
-                                       "layers": layers, "file": geom.path})
-    report = getattr(state, "geometry_report", None)
-    if report is None:
-        report = []
-        state.geometry_report = report
-    report.append(f"{geom.path}: {len(geom.faces)} triangles, {len(geom.lines)} lines -> {n} nodes "
-                  f"({'filled' if sel.filled else 'surface'}) at line {elem.sourceline}")
+    state.paint(elem, keys, shape={"kind": "mesh", "geom": geom, "filled": bool(sel.filled), "layers": layers,
+                                   "file": geom.path})
 
 
 @register("drawfilestl")
