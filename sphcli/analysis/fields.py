@@ -25,7 +25,7 @@ from scipy import signal
 from solver.kernels import kernel_constants, kernel_functions
 
 from sphcli.errors import UserError
-from sphcli.measure.kernel import DEFAULT_KERNEL, CellList
+from sphcli.measure.kernel import DEFAULT_KERNEL, CellList, _cellof
 
 
 @functools.lru_cache(maxsize=None)
@@ -38,9 +38,7 @@ def _velgrad_function(kernel: str):
         n = pos.shape[0]
         rr = 2.0 * h
         for i in range(n):
-            ix = int(math.floor((pos[i, 0] - lo[0]) / cell))
-            iy = int(math.floor((pos[i, 1] - lo[1]) / cell)) if dims[1] > 1 else 0
-            iz = int(math.floor((pos[i, 2] - lo[2]) / cell))
+            ix, iy, iz = _cellof(pos[i], lo, cell, dims)
             g = np.zeros((3, 3))     # g[a, b] = sum V (v_j - v_i)_a dW/dx_b
             m = np.zeros((3, 3))     # m[a, b] = sum V (x_j - x_i)_a dW/dx_b
             for cz in range(iz - 1, iz + 2):
