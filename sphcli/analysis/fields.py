@@ -25,7 +25,7 @@ from scipy import signal
 from solver.kernels import kernel_constants, kernel_functions
 
 from sphcli.errors import UserError
-from sphcli.measure.kernel import DEFAULT_KERNEL, CellList, _cellof
+from sphcli.measure.kernel import DEFAULT_KERNEL, CellList, cell_indices
 
 
 @functools.lru_cache(maxsize=None)
@@ -38,7 +38,7 @@ def _velgrad_function(kernel: str):
         n = pos.shape[0]
         rr = 2.0 * h
         for i in range(n):
-            ix, iy, iz = _cellof(pos[i], lo, cell, dims)
+            ix, iy, iz = cell_indices(pos[i], lo, cell, dims)
             g = np.zeros((3, 3))     # g[a, b] = sum V (v_j - v_i)_a dW/dx_b
             m = np.zeros((3, 3))     # m[a, b] = sum V (x_j - x_i)_a dW/dx_b
             for cz in range(iz - 1, iz + 2):

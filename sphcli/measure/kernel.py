@@ -61,7 +61,8 @@ class CellList:
 
 
 @nb.njit(cache=True)
-def _cellof(p, lo, cell, dims):
+def cell_indices(p, lo, cell, dims):
+    """(ix, iy, iz) of the cell holding point p, floor((p - lo) / cell), unclamped (iy = 0 in 2D)."""
     ix = int(math.floor((p[0] - lo[0]) / cell))
     iy = int(math.floor((p[1] - lo[1]) / cell)) if dims[1] > 1 else 0
     iz = int(math.floor((p[2] - lo[2]) / cell))
@@ -73,7 +74,7 @@ def _cell_keys(pos, lo, cell, dims):
     """Cell of each particle, its indices clamped to the table (the table spans the particles)."""
     key = np.empty(pos.shape[0], dtype=np.int64)
     for i in range(pos.shape[0]):
-        ix, iy, iz = _cellof(pos[i], lo, cell, dims)
+        ix, iy, iz = cell_indices(pos[i], lo, cell, dims)
         ix = min(max(ix, 0), dims[0] - 1)
         iy = min(max(iy, 0), dims[1] - 1)
         iz = min(max(iz, 0), dims[2] - 1)
@@ -93,7 +94,7 @@ def _sums_function(kernel: str):
         rr = 2.0 * h
         reach = int(math.ceil(rr / cell))
         for k in range(npt):
-            ix, iy, iz = _cellof(pts[k], lo, cell, dims)
+            ix, iy, iz = cell_indices(pts[k], lo, cell, dims)
             dmin = 1e300
             for cz in range(iz - reach, iz + reach + 1):
                 if cz < 0 or cz >= dims[2]:
