@@ -36,7 +36,7 @@ def pairs_per_interaction(sim) -> int:
     tf = cKDTree(pos[nb:])
     ff = tf.count_neighbors(tf, r) - (n - nb)              # ordered fluid-fluid pairs, self excluded
     fb = tf.count_neighbors(cKDTree(pos[:nb]), r)          # fluid-boundary pairs
-    if sim.bound_normal is not None:
+    if sim.feature("mdbc") is not None:
         ghost = pos[:nb] + 2.0 * sim.bound_bdist[:, None] * sim.bound_normal
         if sim.ch.dim == 2:
             ghost[:, 1] = 0.0

@@ -10,11 +10,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from .boundary import BOUNDARY_MODELS
+
 KERNELS = {1: "cubic", 2: "wendland"}
 VISCO = {1: "artificial", 2: "laminar_sps", 3: "laminar"}
 DDT = {0: "none", 1: "molteni", 2: "fourtakas", 3: "fourtakas_full"}
 STEP = {1: "verlet", 2: "symplectic"}
-BOUNDARY = {1: "dbc", 2: "mdbc"}
+BOUNDARY = {code: name for name, (code, _) in BOUNDARY_MODELS.items()}   # {1: "dbc", 2: "mdbc"}
 
 
 @dataclass(frozen=True)
@@ -24,7 +26,7 @@ class Choices:
     kernel: str = "wendland"        # "wendland" | "cubic"
     visco: str = "artificial"       # "artificial" | "laminar" | "laminar_sps"
     ddt: str = "none"               # "none" | "molteni" | "fourtakas" | "fourtakas_full"
-    boundary: str = "dbc"           # "dbc" (mDBC comes with the geometry issue)
+    boundary: str = "dbc"           # "dbc" | "mdbc" (solver.boundary.BOUNDARY_MODELS)
     step: str = "verlet"            # "verlet" | "symplectic"
     cell_div: int = 2               # cells of size 2h/cell_div: 1 (2h) or 2 (h, the default: fewer distance checks)
 

@@ -1,23 +1,42 @@
 """The particle system and its time loop: sort -> interaction -> time step -> update + checks.
 
 :class:`Simulation` owns the state arrays (boundary block first, fluid block after, each sorted by cell) and
-advances them one step at a time. It allocates only what the scene's choices need: Verlet keeps v^{n-1} and
-rho^{n-1}, Symplectic keeps the step-start copies, SPS keeps the velocity gradient and stress; nothing else.
-The caller (the run driver in sphcli) decides when to write part files and handles progress and resume.
+advances them one step at a time. What a scene has beyond the core (its boundary model, moving boundaries, SPS) are
+features (:mod:`solver.features`, :mod:`solver.boundary`) that the simulation builds from the configuration and
+iterates; it names none of them. The per-particle work runs on a backend (:mod:`solver.backends`). A scene
+allocates only what its choices need: Verlet keeps v^{n-1} and rho^{n-1}, Symplectic keeps the step-start copies,
+each feature its own arrays; nothing else. The caller (the run driver in sphcli) decides when to write part files
+and handles progress and resume.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from itertools import chain
 
-import numba as nb
 import numpy as np
 
-from . import integrators as integ
+from .backends import make_backend, set_threads  # noqa: F401  (set_threads: part of this module's surface)
+from .boundary import BOUNDARY_MODELS, boundary_model
+from .codes import NOT_FINITE, REASONS  # noqa: F401  (REASONS: exclusion reasons by code, for the callers)
 from .config import SolverConfig
-from .interaction import build_interaction
-from .neighbours import Grid, compute_cells, counting_sort, permute_1d, permute_rows
-from .terms.sps import compute_sps_tau
+from .features import feature_classes
+from .features.base import ArraySpec, Inputs, overridden_hooks
+from .grid import Grid
+
+# the state every scene has, and what each integrator keeps (the sorts permute them like the features' arrays)
+CORE = (ArraySpec("idp", dtype=np.int64, restart="save"), ArraySpec("pos", (3,), restart="save"),
+        ArraySpec("vel", (3,), restart="save"), ArraySpec("rho", restart="save"),
+        ArraySpec("cell", dtype=np.int64))
+INTEGRATOR = {
+    "verlet": (ArraySpec("velm1", (3,), restart="save", fallback="vel"),
+               ArraySpec("rhom1", restart="save", fallback="rho")),
+    "symplectic": (ArraySpec("pospre", (3,), block="fluid"), ArraySpec("velpre", (3,), block="fluid"),
+                   ArraySpec("rhopre")),
+}
+# the optional arrays the compiled pair loop takes (SPS's); zero-length when the scene lacks them: the loop is then
+# compiled without their terms and never touches them
+PAIR_LOOP_ARRAYS = ("gradvel", "tau")
 
 
 class UnstableRun(Exception):
@@ -56,29 +75,35 @@ class Simulation:
     """WCSPH state and stepping for one scene.
 
     Parameters are the resolved :class:`SolverConfig` and the initial particles (any order; boundary particles are
-    those with ``is_bound`` true). Ids are kept with the particles through every sort.
+    those with ``is_bound`` true). Ids are kept with the particles through every sort. ``adopt``: take the
+    caller's float64 position array instead of copying it when the boundary block is already first.
 
-    Moving boundaries (only for scenes with motion): ``moving_obj`` gives, per particle, the index of the moving
-    object it belongs to (-1 for fixed boundary and fluid). :meth:`set_motion` installs a function
-    ``motion(t) -> (displacement (nobj, 3), velocity (nobj, 3))`` of rigid translations from the initial position;
-    before each interaction the moving particles are put at ``pos0 + displacement(t)`` with velocity ``velocity(t)``
-    and the boundary block is re-sorted. A scene without motion allocates none of this.
+    Per-particle inputs of the features, by keyword (each optional; an unknown one is a TypeError):
 
-    mDBC (only for ``Choices.boundary == "mdbc"``): ``normals`` (n, 3) and ``bdist`` (n,), per particle in the
-    order of ``pos`` (fluid rows ignored), the unit normal into the fluid and the distance to the boundary interface
-    (see :mod:`solver.mdbc`). They follow the boundary block through every sort (moving particles translate, so
-    their normal is unchanged). Before each interaction the boundary densities are set from the ghost nodes; the
-    boundary continuity equation (DBC) is not used. A DBC scene allocates no normal arrays.
+    * ``moving_obj`` (n,): the moving object of each particle (-1: fixed boundary and fluid), and ``motion``: its
+      :class:`solver.features.motion.MotionProvider` (or later through :meth:`set_motion`). A scene without moving
+      particles allocates none of this.
+    * ``normals`` (n, 3) and ``bdist`` (n,): mDBC's boundary normals and interface distances (fluid rows ignored),
+      required when ``Choices.boundary == "mdbc"`` (:mod:`solver.boundary.mdbc`).
+
+    Every per-particle array (core, integrator, features) is in ``arrays`` by name and readable as ``sim.<name>``
+    (``sim.pos``, ``sim.velm1``, ``sim.bound_normal``...) when the scene has it.
     """
 
     def __init__(self, cfg: SolverConfig, pos, vel, rho, idp, is_bound, time: float = 0.0, moving_obj=None,
-                 normals=None, bdist=None, adopt: bool = False):
+                 normals=None, bdist=None, adopt: bool = False, motion=None, backend: str = "cpu", **inputs):
+        inputs.update(moving_obj=moving_obj, normals=normals, bdist=bdist, motion=motion)
+        classes = feature_classes()
+        known = set().union(*(c.inputs for c in chain(classes, map(boundary_model, BOUNDARY_MODELS))))
+        unknown = sorted(set(inputs) - known)
+        if unknown:
+            raise TypeError(f"Simulation: unknown input(s) {', '.join(unknown)} (known: {', '.join(sorted(known))})")
         self.cfg = cfg
         self.ch = cfg.choices
         self.C = cfg.constants()
+        self.backend = make_backend(self.ch, backend)
         self.grid = Grid.build(cfg.domain_min, cfg.domain_max, cfg.cell_size, self.ch.cell_div, self.ch.dim)
         self.g = self.grid.args()
-        self.fluid_forces, self.bound_forces = build_interaction(self.ch)
         self.time = float(time)
         self.nstep = 0
         self.verlet_counter = 0
@@ -86,7 +111,7 @@ class Simulation:
         self.last_dt = 0.0
         self.stats = StepStats()
         self.excluded_log = []               # list of dicts (arrays) since last drain
-        self.nchunk = max(1, nb.get_num_threads())
+        be = self.backend
 
         is_bound = np.asarray(is_bound, dtype=bool)
         n = len(is_bound)
@@ -98,8 +123,6 @@ class Simulation:
         del is_bound
 
         def bound_rows(a, dtype):
-            """The boundary block's rows of a per-particle input, in the solver's order: always a copy (the sorts
-            permute it in place; the caller's array must stay as it was)."""
             a = np.asarray(a, dtype=dtype)
             return np.array(a[:self.nbound] if order is None else a[order][:self.nbound], order="C", copy=True)
 
@@ -113,68 +136,64 @@ class Simulation:
             dst[...] = src[order]                  # gathered in the input's dtype (no float64 temporaries)
             return dst
 
-        # the state in the solver's dtypes and order (boundary block first)
+        # ---- the state in the solver's dtypes and order (boundary block first)
+        self.arrays = {}
+        self._specs = {}
         self.pos = state_array(pos, (n, 3), np.float64)
         self.vel = state_array(vel, (n, 3), np.float64)
         self.rho = state_array(rho, (n,), np.float64)
         self.idp = state_array(idp, (n,), np.int64)
-        self.motion = None
-        if moving_obj is not None and np.any(bound_rows(moving_obj, np.int64) >= 0):
-            # moving particles: initial positions and object index, kept for the boundary block only
-            self.bound_obj = bound_rows(moving_obj, np.int64)
-            self.bound_pos0 = self.pos[:self.nbound].copy()
-            self.nmoving_obj = int(self.bound_obj.max()) + 1
-        else:
-            self.bound_obj = None
-        # ---- mDBC: boundary normals and interface distances (boundary block only; mDBC scenes only)
-        self.bound_normal = self.bound_bdist = None
-        if self.ch.boundary == "mdbc":
-            from .mdbc import DET_LIMIT, build_mdbc, check_normals
-            if normals is None or bdist is None:
-                raise ValueError("an mDBC scene needs normals and bdist for its boundary particles")
-            self.bound_normal = bound_rows(normals, np.float64)
-            self.bound_bdist = bound_rows(bdist, np.float64)
-            check_normals(self.bound_normal, self.bound_bdist, self.nbound)
-            self.mdbc_density = build_mdbc(self.ch)
-            self.mdbc_limits = (float(cfg.extra.get("mdbc_det_limit", DET_LIMIT)),
-                                float(cfg.extra.get("mdbc_sum_limit", 0.0)))
-        # ---- end mDBC
-        self.cell = np.empty(n, dtype=np.int64)
-        self.code = np.zeros(n, dtype=np.int8)
-        self.press = np.empty(n)
-        self.ace = np.zeros((n, 3))
-        self.ar = np.zeros(n)
-        self.viscdt = np.zeros(n)
+        self.cell = be.empty(n, np.int64)
+        for spec in CORE:
+            self._declare(spec, getattr(self, spec.name))
+        # work arrays of the interaction and the updates (rewritten every step, never sorted)
+        self.code = be.zeros(n, np.int8)
+        self.press = be.empty(n)
+        self.ace = be.zeros((n, 3))
+        self.ar = be.zeros(n)
+        self.viscdt = be.zeros(n)
         # integrator memory: only what the chosen scheme needs
         if self.ch.step == "verlet":
-            self.velm1 = self.vel.copy()
-            self.rhom1 = self.rho.copy()
+            start = {"velm1": self.vel.copy(), "rhom1": self.rho.copy()}
         else:
-            self.pospre = np.empty((n, 3))
-            self.velpre = np.empty((n, 3))
-            self.rhopre = np.empty(n)
+            start = {s.name: be.empty(s.shape(self.nbound, n), s.dtype) for s in INTEGRATOR["symplectic"]}
+        for spec in INTEGRATOR[self.ch.step]:
+            self._declare(spec, start[spec.name])
+        del start
+        # ---- the scene's features: the registry's (those the scene has) and its boundary model
+        given = Inputs(inputs, bound_rows)
+        built = [c.build(self, given) for c in classes] + [boundary_model(self.ch.boundary).build(self, given)]
+        self.features = sorted((f for f in built if f is not None), key=lambda f: f.order)
+        for f in self.features:
+            values = f.initial_arrays(self, given)
+            for spec in f.arrays:
+                self._declare(spec, values[spec.name])
+            del values
+        del given, inputs, order
+        self._hooks = {h: overridden_hooks(self.features, h)
+                       for h in ("before_interaction", "after_interaction", "after_update", "before_output")}
         empty6 = np.empty((0, 6))
-        if self.ch.visco == "laminar_sps":
-            self.gradvel = np.zeros((n, 6))
-            self.tau = np.zeros((n, 6))
-        else:
-            self.gradvel = empty6
-            self.tau = empty6
-        # sort buffers
+        self._pair_arrays = tuple(self.arrays.get(name, empty6) for name in PAIR_LOOP_ARRAYS)
+        # ---- sort buffers; cell tables in int32: they scale with the domain, not the fluid (up to 2^31 particles)
         ncells = self.grid.ncells
-        # cell tables in int32: they scale with the domain, not the fluid (up to 2^31 particles)
-        self.fcs = np.empty(ncells + 1, dtype=np.int32)
-        self.bcs = np.empty(ncells + 1, dtype=np.int32)
-        self._counts = np.empty(ncells + 2, dtype=np.int32)
-        self._order = np.empty(n, dtype=np.int64)
-        self._s3 = np.empty((n, 3))
-        self._s1 = np.empty(n)
-        self._si = np.empty(n, dtype=np.int64)
-        self._s6 = np.empty((n, 6)) if self.ch.visco == "laminar_sps" else empty6
+        self.fcs = be.empty(ncells + 1, np.int32)
+        self.bcs = be.empty(ncells + 1, np.int32)
+        self._counts = be.empty(ncells + 2, np.int32)
+        self._order = be.empty(n, np.int64)
+        # one scratch buffer per (row shape, dtype) of the sorted arrays; the lists of what each sort permutes
+        self._scratch = {}
+        self._follow = {True: [], False: []}
+        for spec in self._specs.values():
+            for bound in (True, False):
+                if spec.sorted_by(bound):
+                    key = (tuple(spec.row), np.dtype(spec.dtype).str)
+                    if key not in self._scratch:
+                        self._scratch[key] = be.empty((n,) + tuple(spec.row), spec.dtype)
+                    self._follow[bound].append((self.arrays[spec.name], self._scratch[key]))
         self.lim = (cfg.rhopout_min, cfg.rhopout_max, (0.9 * cfg.cell_size) ** 2)
 
         # initial checks and sort: boundaries once (fixed), fluid every step
-        compute_cells(self.pos, 0, n, self.g, self.cell)
+        be.cells(self.pos, 0, n, self.g, self.cell)
         outside = np.nonzero(self.cell[:n] == ncells)[0]
         if len(outside):
             i = outside[0]
@@ -182,109 +201,95 @@ class Simulation:
                 f"{len(outside)} particle(s) start outside the simulation domain, e.g. id {self.idp[i]} at "
                 f"{tuple(np.round(self.pos[i], 6))}; domain {cfg.domain_min} .. {cfg.domain_max}",
                 {"check": "domain", "step": 0, "time": self.time, "ids": self.idp[outside[:20]].tolist()})
-        self._sort_block(0, self.nbound, self.bcs, bound=True)
+        self.sort_boundary()
         self._sort_block(self.nbound, self.n, self.fcs, bound=False)
 
-    # ------------------------------------------------------------------ sorting
-    def _arrays_following_particles(self, bound: bool):
-        rows = [self.pos, self.vel]
-        ones = [self.rho]
-        ints = [self.idp, self.cell]
-        if self.ch.step == "verlet":
-            rows.append(self.velm1)
-            ones.append(self.rhom1)
-        elif not bound:
-            rows += [self.pospre, self.velpre]
-            ones.append(self.rhopre)
-        else:
-            ones.append(self.rhopre)
-        return rows, ones, ints
+    def _declare(self, spec: ArraySpec, a):
+        shape = spec.shape(self.nbound, self.ntotal)
+        if a.shape != shape or a.dtype != np.dtype(spec.dtype):
+            raise ValueError(f"array {spec.name}: {a.shape} {a.dtype}, declared {shape} {np.dtype(spec.dtype)}")
+        if spec.name in self.arrays:
+            raise ValueError(f"array {spec.name} declared twice")
+        self.arrays[spec.name] = a
+        self._specs[spec.name] = spec
 
+    def __getattr__(self, name):
+        arrays = self.__dict__.get("arrays")
+        if arrays is not None and name in arrays:
+            return arrays[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def feature(self, name: str):
+        """The scene's feature (or boundary model) called ``name``, None when the scene does not have it."""
+        return next((f for f in self.features if f.name == name), None)
+
+    # ------------------------------------------------------------------ sorting
     def _sort_block(self, start, end, cellstart, bound):
-        ncells = self.grid.ncells
-        new_end = counting_sort(self.cell, start, end, ncells, cellstart, self._order, self._counts)
-        rows, ones, ints = self._arrays_following_particles(bound)
-        for a in rows:
-            permute_rows(a, self._order, start, end, self._s3)
-        for a in ones:
-            permute_1d(a, self._order, start, end, self._s1)
-        for a in ints:
-            permute_1d(a, self._order, start, end, self._si)
-        if self.ch.visco == "laminar_sps" and not bound:
-            permute_rows(self.tau, self._order, start, end, self._s6)
-        if bound and self.bound_obj is not None:
-            permute_rows(self.bound_pos0, self._order, start, end, self._s3)
-            permute_1d(self.bound_obj, self._order, start, end, self._si)
-        if bound and self.bound_normal is not None:          # mDBC normals follow their particles
-            permute_rows(self.bound_normal, self._order, start, end, self._s3)
-            permute_1d(self.bound_bdist, self._order, start, end, self._s1)
+        be = self.backend
+        new_end = be.sort(self.cell, start, end, self.grid.ncells, cellstart, self._order, self._counts)
+        for a, scratch in self._follow[bound]:
+            be.permute(a, self._order, start, end, scratch)
         return new_end
+
+    def sort_boundary(self):
+        """Re-sort the boundary block by cell (after moving boundary particles; their cells must be current)."""
+        self._sort_block(0, self.nbound, self.bcs, bound=True)
 
     def _resort_fluid(self):
         self.n = self._sort_block(self.nbound, self.n, self.fcs, bound=False)
 
     # ------------------------------------------------------------------ motion
-    def set_motion(self, motion, between_steps=None):
-        """Install ``motion(t) -> (displacement (nobj,3), velocity (nobj,3))`` for the moving objects, called at
-        each step's start (and midpoint). ``between_steps(t)``, same signature, gives the positions for a part
-        file or restart written at the current time without side effects (a feedback motion such as AWAS
-        measures and updates only at a step's start); default: ``motion``."""
-        if self.bound_obj is None:
+    def set_motion(self, provider):
+        """Install the :class:`solver.features.motion.MotionProvider` of the moving objects (or give it as the
+        constructor's ``motion``)."""
+        f = self.feature("motion")
+        if f is None:
             raise ValueError("this scene has no moving boundary particles")
-        self.motion = motion
-        self.motion_between_steps = between_steps or motion
-
-    def _move_boundaries(self, t: float, motion=None):
-        """Put the moving particles where the motion says they are at time t, then re-sort the boundary block."""
-        disp, vel = (motion or self.motion)(t)
-        disp = np.asarray(disp, dtype=np.float64).reshape(self.nmoving_obj, 3)
-        vel = np.asarray(vel, dtype=np.float64).reshape(self.nmoving_obj, 3)
-        apply_rigid_translation(self.pos, self.vel, self.bound_pos0, self.bound_obj, disp, vel, self.nbound)
-        compute_cells(self.pos, 0, self.nbound, self.g, self.cell)
-        if np.any(self.cell[:self.nbound] == self.grid.ncells):
-            bad = np.nonzero(self.cell[:self.nbound] == self.grid.ncells)[0]
-            self._fail("boundary", f"{len(bad)} moving boundary particle(s) left the domain", bad)
-        self._sort_block(0, self.nbound, self.bcs, bound=True)
+        f.provider = provider
 
     # ------------------------------------------------------------------ physics
-    def _interact(self):
-        C = self.C
-        if self.bound_normal is not None:                    # mDBC: boundary densities from the ghost nodes
-            self.mdbc_density(self.pos, self.rho, self.bound_normal, self.bound_bdist, self.nbound, self.fcs,
-                              self.g, C, self.mdbc_limits[0], self.mdbc_limits[1], self.cfg.rhopout_max,
-                              self.code)
-        integ.prepare(self.rho, 0, self.n, C.b, C.inv_rhop0, C.gamma, self.press)
-        self.fluid_forces(self.pos, self.vel, self.rho, self.press, self.cell, self.nbound, self.n, self.fcs,
-                          self.bcs, self.g, C, self.ace, self.ar, self.viscdt, self.gradvel, self.tau)
-        if self.bound_normal is None:                        # DBC: boundary continuity equation
-            self.bound_forces(self.pos, self.vel, self.rho, self.cell, 0, self.nbound, self.fcs, self.g, C,
-                              self.ar, self.viscdt)
-        if self.ch.visco == "laminar_sps":
-            compute_sps_tau(self.gradvel, self.rho, self.nbound, self.n, C, self.tau)
+    def _interact(self, t: float | None = None, step_start: bool = False):
+        """One interaction at time t (default ``self.time``): the features' ``before_interaction`` hooks (moving
+        boundaries, mDBC densities), pressure, the pair loop, the ``after_interaction`` hooks (DBC's boundary
+        continuity equation, SPS stress)."""
+        t = self.time if t is None else t
+        for hook in self._hooks["before_interaction"]:
+            hook(self, t, step_start)
+        be, C = self.backend, self.C
+        be.pressure(self.rho, 0, self.n, C, self.press)
+        be.fluid_forces(self.pos, self.vel, self.rho, self.press, self.cell, self.nbound, self.n, self.fcs, self.bcs,
+                        self.g, C, self.ace, self.ar, self.viscdt, *self._pair_arrays)
+        for hook in self._hooks["after_interaction"]:
+            hook(self)
+
+    def _after_update(self, stage: str, dt: float, euler: bool):
+        for hook in self._hooks["after_update"]:
+            hook(self, stage, dt, euler)
 
     def _dt_from_forces(self) -> float:
         cfg = self.cfg
         if cfg.dtfixed > 0:
             return cfg.dtfixed
         vstart = 0 if cfg.dt_all_particles else self.nbound
-        a2, v2, vd = integ.step_maxima(self.ace, self.vel, self.viscdt, self.nbound, vstart, self.n, self.nchunk)
+        a2, v2, vd = self.backend.step_maxima(self.ace, self.vel, self.viscdt, self.nbound, vstart, self.n)
         h = cfg.h
         dtf = math.sqrt(h / math.sqrt(a2)) if a2 > 0 else math.inf
         dtcv = h / (max(cfg.c0, 10.0 * math.sqrt(v2)) + h * vd)
         dt = cfg.cflnumber * min(dtf, dtcv)
         if not math.isfinite(dt):
-            self._fail("time step", f"the time step is {dt} (max |a|^2 = {a2}, max |v|^2 = {v2})")
+            self.fail("time step", f"the time step is {dt} (max |a|^2 = {a2}, max |v|^2 = {v2})")
         dtmin = cfg.dtmin_value
         if dt < dtmin:
             self.stats.dtmin_clamped += 1
             stable = dt / cfg.cflnumber   # the CFL = 1 limit: beyond it no explicit step is stable
             if dtmin > stable:
-                self._fail("DtMin", f"DtMin = {dtmin:.4g} s is larger than the stable time step {stable:.4g} s "
-                                    f"(CFL 1); lower DtMin/CoefDtMin or refine the case")
+                self.fail("DtMin", f"DtMin = {dtmin:.4g} s is larger than the stable time step {stable:.4g} s "
+                                   f"(CFL 1); lower DtMin/CoefDtMin or refine the case")
             dt = dtmin
         return dt
 
-    def _fail(self, check, message, idx=None):
+    def fail(self, check, message, idx=None):
+        """Raise :class:`UnstableRun` for ``check`` with the offending particles (state indices ``idx``)."""
         diag = {"check": check, "step": self.nstep, "time": self.time, "message": message}
         if idx is not None and len(idx):
             diag["ids"] = self.idp[idx[:20]].tolist()
@@ -298,34 +303,34 @@ class Simulation:
         bad = np.nonzero(codes)[0]
         idx = bad + nb_
         # NaN first: it spreads to the boundary within the step, and the fluid particle is the cause
-        fatal = idx[self.code[idx] == integ.NOT_FINITE]
+        fatal = idx[self.code[idx] == NOT_FINITE]
         if len(fatal):
             i = fatal[0]
-            self._fail("NaN", f"{len(fatal)} fluid particle(s) have NaN or infinite values, e.g. id "
-                              f"{self.idp[i]} near {tuple(np.round(self.pos[i], 6))}", fatal)
+            self.fail("NaN", f"{len(fatal)} fluid particle(s) have NaN or infinite values, e.g. id "
+                             f"{self.idp[i]} near {tuple(np.round(self.pos[i], 6))}", fatal)
         if nb_:
             bbad = np.nonzero(self.code[:nb_])[0]
             if len(bbad):
                 i = bbad[0]
                 check = "NaN" if not np.isfinite(self.rho[i]) else "boundary"
-                self._fail(check, f"{len(bbad)} boundary particle(s) would be excluded (density "
-                                  f"{self.rho[i]:.6g} outside [.., {self.cfg.rhopout_max}]), e.g. id "
-                                  f"{self.idp[i]} at {tuple(np.round(self.pos[i], 6))}", bbad)
+                self.fail(check, f"{len(bbad)} boundary particle(s) would be excluded (density "
+                                 f"{self.rho[i]:.6g} outside [.., {self.cfg.rhopout_max}]), e.g. id "
+                                 f"{self.idp[i]} at {tuple(np.round(self.pos[i], 6))}", bbad)
         if len(bad) == 0:
             return
         rec = {"time": self.time, "idp": self.idp[idx].copy(), "pos": self.pos[idx].copy(),
                "vel": self.vel[idx].copy(), "rhop": self.rho[idx].copy(), "reason": self.code[idx].copy()}
         self.excluded_log.append(rec)
         for k in rec["reason"]:
-            name = integ.REASONS[int(k)]
+            name = REASONS[int(k)]
             self.stats.excluded[name] = self.stats.excluded.get(name, 0) + 1
         nfluid0 = self.ntotal - self.nbound
         gone = nfluid0 - (self.n - self.nbound) + len(idx)
         if gone > self.cfg.parts_out_max * nfluid0:
             reasons = ", ".join(f"{v} {k}" for k, v in self.stats.excluded.items())
-            self._fail("PartsOutMax", f"{gone} of {nfluid0} fluid particles excluded, more than PartsOutMax = "
-                                      f"{self.cfg.parts_out_max:g} of them (this interval: {reasons}); the run is "
-                                      f"unstable: lower the CFL number or use the symplectic integrator", idx)
+            self.fail("PartsOutMax", f"{gone} of {nfluid0} fluid particles excluded, more than PartsOutMax = "
+                                     f"{self.cfg.parts_out_max:g} of them (this interval: {reasons}); the run is "
+                                     f"unstable: lower the CFL number or use the symplectic integrator", idx)
 
     # ------------------------------------------------------------------ stepping
     def step(self) -> float:
@@ -341,47 +346,36 @@ class Simulation:
         return dt
 
     def _step_verlet(self) -> float:
-        C, cfg = self.C, self.cfg
-        if self.motion is not None:
-            self._move_boundaries(self.time)
-        self._interact()
+        C, a = self.C, self.arrays
+        self._interact(self.time, step_start=True)
         dt = self._dt_from_forces()
         self.verlet_counter += 1
-        euler = self.verlet_counter >= cfg.verlet_steps
+        euler = self.verlet_counter >= self.cfg.verlet_steps
         if euler:
             self.verlet_counter = 0
-        integ.verlet_fluid(self.pos, self.vel, self.rho, self.velm1, self.rhom1, self.ace, self.ar, self.nbound,
-                           self.n, dt, euler, C.gx, C.gy, C.gz, self.lim, self.g, self.cell, self.code)
-        if self.bound_normal is None:                        # DBC only (mDBC sets them in _interact)
-            integ.verlet_bound(self.rho, self.rhom1, self.ar, 0, self.nbound, dt, euler, C.rhop0,
-                               cfg.rhopout_max, self.code)
+        self.backend.verlet_fluid(self.pos, self.vel, self.rho, a["velm1"], a["rhom1"], self.ace, self.ar,
+                                  self.nbound, self.n, dt, euler, C.gx, C.gy, C.gz, self.lim, self.g, self.cell,
+                                  self.code)
+        self._after_update("verlet", dt, euler)
         self._collect_exclusions()
         self._resort_fluid()
         return dt
 
     def _step_symplectic(self) -> float:
-        C, cfg = self.C, self.cfg
+        C, a, be = self.C, self.arrays, self.backend
         dt = self.dt_next
-        if self.motion is not None:
-            self._move_boundaries(self.time)
-        self._interact()
-        integ.symplectic_predictor_fluid(self.pos, self.vel, self.rho, self.pospre, self.velpre, self.rhopre,
-                                         self.ace, self.ar, self.nbound, self.n, dt, C.gx, C.gy, C.gz,
-                                         self.lim, self.g, self.cell, self.code)
-        if self.bound_normal is None:
-            integ.symplectic_bound(self.rho, self.rhopre, self.ar, 0, self.nbound, dt, 0, C.rhop0,
-                                   cfg.rhopout_max, self.code)
+        self._interact(self.time, step_start=True)
+        be.symplectic_predictor(self.pos, self.vel, self.rho, a["pospre"], a["velpre"], a["rhopre"], self.ace,
+                                self.ar, self.nbound, self.n, dt, C.gx, C.gy, C.gz, self.lim, self.g, self.cell,
+                                self.code)
+        self._after_update("predictor", dt, False)
         self._collect_exclusions()
         self._resort_fluid()
-        if self.motion is not None:
-            self._move_boundaries(self.time + 0.5 * dt)
-        self._interact()
-        integ.symplectic_corrector_fluid(self.pos, self.vel, self.rho, self.pospre, self.velpre, self.rhopre,
-                                         self.ace, self.ar, self.nbound, self.n, dt, C.gx, C.gy, C.gz,
-                                         self.lim, self.g, self.cell, self.code)
-        if self.bound_normal is None:
-            integ.symplectic_bound(self.rho, self.rhopre, self.ar, 0, self.nbound, dt, 1, C.rhop0,
-                                   cfg.rhopout_max, self.code)
+        self._interact(self.time + 0.5 * dt, step_start=False)
+        be.symplectic_corrector(self.pos, self.vel, self.rho, a["pospre"], a["velpre"], a["rhopre"], self.ace,
+                                self.ar, self.nbound, self.n, dt, C.gx, C.gy, C.gz, self.lim, self.g, self.cell,
+                                self.code)
+        self._after_update("corrector", dt, False)
         self._collect_exclusions()
         self.dt_next = self._dt_from_forces()
         self._resort_fluid()
@@ -389,12 +383,12 @@ class Simulation:
 
     # ------------------------------------------------------------------ state access
     def sync_motion(self):
-        """Put moving boundaries where the motion has them at ``self.time``. A step moves them at its start (and,
-        symplectic, at its midpoint), so between steps they sit at the last step's start or midpoint; part files
-        and restarts call this so that positions match their time stamp. Idempotent: the next step moves them to
-        the same place."""
-        if self.motion is not None:
-            self._move_boundaries(self.time, self.motion_between_steps)
+        """Put the features' particles (moving boundaries) where they are at ``self.time``. A step moves them at its
+        start (and, symplectic, at its midpoint), so between steps they sit at the last step's start or midpoint;
+        part files and restarts call this so that positions match their time stamp. Idempotent and free of side
+        effects on the motion: the next step moves them to the same place."""
+        for hook in self._hooks["before_output"]:
+            hook(self)
 
     def snapshot(self, copy: bool = True):
         """The particles still in the run: (idp, pos, vel, rho), moving boundaries at ``self.time``;
@@ -410,73 +404,62 @@ class Simulation:
         return out
 
     def restart_state(self, copy: bool = True) -> dict:
-        """Everything needed to continue bit-for-bit from here (written next to each part file); ``copy=False``
-        gives views of the state arrays, for an immediate write."""
+        """Everything needed to continue bit-for-bit from here (written next to each part file): the step counters,
+        the arrays declared ``restart="save"`` (state, integrator memory, features') and the features' own entries
+        (the motion provider's). ``copy=False`` gives views of the state arrays, for an immediate write."""
         self.sync_motion()
         n = self.n
         take = (lambda a: a[:n].copy()) if copy else (lambda a: a[:n])
         st = {"time": self.time, "nstep": self.nstep, "verlet_counter": self.verlet_counter,
-              "dt_next": self.dt_next, "idp": take(self.idp), "pos": take(self.pos), "vel": take(self.vel),
-              "rho": take(self.rho)}
-        if self.ch.step == "verlet":
-            st["velm1"] = take(self.velm1)
-            st["rhom1"] = take(self.rhom1)
-        if self.ch.visco == "laminar_sps":
-            st["tau"] = take(self.tau)
+              "dt_next": self.dt_next}
+        for name, spec in self._specs.items():
+            if spec.restart == "save":
+                st[name] = take(self.arrays[name])
+        for f in self.features:
+            st.update(f.restart_state(self))
         return st
 
     def load_restart_state(self, st: dict):
-        """Overwrite the state with a restart record whose particle set matches (by id)."""
+        """Overwrite the state with a restart record whose particle set matches (by id), then the features'."""
         n = len(st["idp"])
         idp = np.asarray(st["idp"], dtype=np.int64)
         is_bound = idp < self.nbound        # boundary particles have the lowest ids (DualSPHysics numbering)
         order = np.concatenate([np.nonzero(is_bound)[0], np.nonzero(~is_bound)[0]])
-        if self.bound_obj is not None:
-            # the moving particles' reference positions follow their ids into the new order
-            by_id = np.argsort(self.idp[:self.nbound])
-            new_ids = idp[order][:self.nbound]
-            src = by_id[np.searchsorted(self.idp[:self.nbound][by_id], new_ids)]
-            self.bound_pos0[:] = self.bound_pos0[src]
-            self.bound_obj[:] = self.bound_obj[src]
-        if self.bound_normal is not None:
-            # mDBC normals follow their ids into the new order
+        # per-particle constants of the boundary block (normals, moving objects) follow their ids into the new order
+        follow = [name for name, spec in self._specs.items() if spec.restart == "id"]
+        if follow:
             by_id = np.argsort(self.idp[:self.nbound])
             src = by_id[np.searchsorted(self.idp[:self.nbound][by_id], idp[order][:self.nbound])]
-            self.bound_normal[:] = self.bound_normal[src]
-            self.bound_bdist[:] = self.bound_bdist[src]
+            for name in follow:
+                a = self.arrays[name]
+                a[:] = a[src]
         self.n = n
         self.idp[:n] = idp[order]
         self.pos[:n] = st["pos"][order]
         self.vel[:n] = st["vel"][order]
         self.rho[:n] = st["rho"][order]
-        if self.ch.step == "verlet":
-            self.velm1[:n] = st.get("velm1", st["vel"])[order]
-            self.rhom1[:n] = st.get("rhom1", st["rho"])[order]
-        if self.ch.visco == "laminar_sps" and "tau" in st:
-            self.tau[:n] = st["tau"][order]
+        for name, spec in self._specs.items():
+            if spec.restart != "save" or name in ("idp", "pos", "vel", "rho"):
+                continue
+            key = name if name in st else spec.fallback
+            if key is not None:
+                self.arrays[name][:n] = st[key][order]
         self.time = float(st["time"])
         self.nstep = int(st.get("nstep", 0))
         self.verlet_counter = int(st.get("verlet_counter", 0))
         self.dt_next = float(st.get("dt_next", self.cfg.dtini_value))
-        compute_cells(self.pos, 0, n, self.g, self.cell)
-        self._sort_block(0, self.nbound, self.bcs, bound=True)
+        self.backend.cells(self.pos, 0, n, self.g, self.cell)
+        self.sort_boundary()
         self._resort_fluid()
+        for f in self.features:
+            f.load_restart_state(self, st)
+
+    def diagnostics(self) -> dict:
+        """Facts about the scene's features, by feature name."""
+        return {f.name: f.diagnostics(self) for f in self.features}
 
     def memory_bytes(self) -> int:
-        return sum(a.nbytes for a in self.__dict__.values() if isinstance(a, np.ndarray))
-
-
-@nb.njit(cache=True)
-def apply_rigid_translation(pos, vel, pos0, obj, disp, objvel, nbound):
-    for i in range(nbound):
-        k = obj[i]
-        if k >= 0:
-            for a in range(3):
-                pos[i, a] = pos0[i, a] + disp[k, a]
-                vel[i, a] = objvel[k, a]
-
-
-def set_threads(n: int | None):
-    if n:
-        nb.set_num_threads(min(int(n), nb.config.NUMBA_NUM_THREADS))
-
+        """Bytes of every array the simulation holds (state, features', work and sort buffers), each counted once."""
+        held = chain(self.__dict__.values(), self.arrays.values(), self._scratch.values(),
+                     *(f.__dict__.values() for f in self.features))
+        return sum({id(a): a.nbytes for a in held if isinstance(a, np.ndarray)}.values())

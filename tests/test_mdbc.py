@@ -86,10 +86,10 @@ def test_scene_allocations_dbc_vs_mdbc():
     pos, rho, is_bound, normals, bdist = _floor_scene(nx=10, nz=5)
     n = len(pos)
     dbc = Simulation(_cfg(boundary="dbc", step="verlet"), pos, np.zeros((n, 3)), rho, np.arange(n), is_bound)
-    assert dbc.bound_normal is None and dbc.bound_bdist is None and not hasattr(dbc, "mdbc_density")
-    assert dbc.bound_obj is None and not hasattr(dbc, "bound_pos0")          # no motion arrays
+    assert not hasattr(dbc, "bound_normal") and not hasattr(dbc, "bound_bdist")   # no mDBC arrays
+    assert not hasattr(dbc, "bound_obj") and not hasattr(dbc, "bound_pos0")       # no motion arrays
     assert not hasattr(dbc, "pospre") and not hasattr(dbc, "velpre") and not hasattr(dbc, "rhopre")
-    assert dbc.tau.size == 0 and dbc.gradvel.size == 0                       # not SPS
+    assert not hasattr(dbc, "tau") and not hasattr(dbc, "gradvel")                # not SPS
     md = Simulation(_cfg(boundary="mdbc", step="verlet"), pos, np.zeros((n, 3)), rho, np.arange(n), is_bound,
                     normals=normals, bdist=bdist)
     assert md.bound_normal.shape == (md.nbound, 3) and md.bound_bdist.shape == (md.nbound,)

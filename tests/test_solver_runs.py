@@ -8,7 +8,6 @@ import time
 import numpy as np
 import pytest
 
-from solver.neighbours import compute_cells
 from sphcli.io.partio import list_parts, read_particles
 from sphcli.run.runner import Run
 from sphcli.validation import dambreak, hydrostatic
@@ -152,7 +151,7 @@ def test_excluded_particle_recorded_with_reason(dambreak_case):
     sim.pos[i, 2] = sim.cfg.domain_max[2] - 0.05
     sim.vel[i] = (0.0, 0.0, 30.0)
     sim.velm1[i] = sim.vel[i]
-    compute_cells(sim.pos, sim.nbound, sim.n, sim.g, sim.cell)
+    sim.backend.cells(sim.pos, sim.nbound, sim.n, sim.g, sim.cell)
     sim._resort_fluid()
     r.run()
     assert sim.n == sim.ntotal - 1
@@ -168,10 +167,11 @@ def test_excluded_particle_recorded_with_reason(dambreak_case):
 def test_dbc_scene_allocates_only_what_it_uses(dambreak_case):
     r = Run(dambreak_case(), progress=False, log=lambda *a: None)
     s = r.sim
-    assert s.bound_obj is None and not hasattr(s, "bound_pos0")          # no motion arrays
-    assert getattr(s, "bound_normal", None) is None                      # no mDBC arrays
+    assert not hasattr(s, "bound_obj") and not hasattr(s, "bound_pos0")  # no motion arrays
+    assert not hasattr(s, "bound_normal")                                # no mDBC arrays
     assert not hasattr(s, "pospre") and hasattr(s, "velm1")              # Verlet: no symplectic copies
-    assert s.tau.size == 0 and s.gradvel.size == 0                       # no SPS arrays
+    assert not hasattr(s, "tau") and not hasattr(s, "gradvel")           # no SPS arrays
+    assert [f.name for f in s.features] == ["dbc"]
     r2 = Run(dambreak_case("sym", parameters={"StepAlgorithm": 2}), progress=False, log=lambda *a: None)
     assert hasattr(r2.sim, "pospre") and not hasattr(r2.sim, "velm1")
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from solver.config import Choices
-from solver.interaction import build_interaction
+from solver.backends.cpu.interaction import build_interaction
 from solver.kernels import cubic_f, cubic_w, kernel_constants, wendland_f, wendland_w
 from solver.terms.density_diffusion import hydrostatic_density_difference
 

@@ -5,15 +5,17 @@ case without motion). The driver gives the solver what :class:`solver.simulation
 
 * ``moving_obj``: per initial particle (the gencase file's order), the index of its moving object, -1 otherwise.
   Objects are the moving mkbounds in increasing order (gencase's ``refmotion`` numbering).
-* ``motion(t) -> (disp (nobj, 3), vel (nobj, 3))``: rigid translations from the drawn position, for
-  ``Simulation.set_motion``.
+* itself, as the ``motion`` input: a :class:`solver.features.motion.MotionProvider`. ``motion(t) -> (disp (nobj, 3),
+  vel (nobj, 3))`` gives the rigid translations from the drawn position (no side effects); ``step_start(t, dt,
+  fluid)`` is called by the solver at each step's start (AWAS measures and updates there); ``restart_state`` /
+  ``load_restart_state`` go through ``Simulation.restart_state`` / ``load_restart_state``.
 
 Per object the translation is the sum of its ``<objreal>`` chain (mvnull, wait, mvrect, mvrectace, mvrectsinu,
 mvfile; :class:`solver.waves.motion.MotionChain`) and, when a ``<piston>`` names its mkbound, the paddle motion along
 ``pistondir`` (:class:`solver.waves.piston.PistonMotion`, first or second order). Any moving boundary mk can be a
 paddle, so an STL wedge moving in x is a piston.
 
-AWAS (``<awas_zsurf>``): at the start of each step (t = sim.time) the free surface is measured on the vertical line
+AWAS (``<awas_zsurf>``): at the start of each step (``step_start``) the free surface is measured on the vertical line
 x = face + gauge_offset (the paddle's rest face plus the controller's current displacement plus gaugex), y = gaugey,
 from gaugezmin to gaugezmax every gaugedp*dp, by the mass-threshold rule of ``sph gauge``
 (:func:`sphcli.measure.core.surface_from_mass`, limit coefmasslimit * massfluid / dp^dim), using only the fluid
@@ -107,16 +109,14 @@ class MotionDriver:
         self.outdir = Path(outdir)
         self.c = constants
         self.nobj = len(mks)
-        self.sim = None
-        self._dt_resume = 0.0              # Verlet: the last dt before a resume (the step's dt estimate)
         self._disp = np.zeros((self.nobj, 3))
         self._vel = np.zeros((self.nobj, 3))
 
     # ----------------------------------------------------------------------------------------- solver side
-    def attach(self, sim):
-        """Install the motion in a :class:`Simulation` built with ``moving_obj=self.moving_obj``."""
-        self.sim = sim
-        sim.set_motion(self.motion, between_steps=lambda t: self.motion(t, measure=False))
+    @property
+    def feedback(self) -> bool:
+        """The motion depends on the fluid (AWAS): the solver keeps the dt estimate across a resume."""
+        return bool(self.awas)
 
     def describe(self) -> list[str]:
         out = [f"Moving boundaries: {self.nobj} object(s), mkbound {', '.join(str(m) for m in self.mks)}"]
@@ -124,22 +124,24 @@ class MotionDriver:
             out += describe(cfg).splitlines()
         return out
 
-    def _awas_step(self, a: _Awas, t: float):
+    def step_start(self, t: float, dt: float, fluid):
+        """The solver's call at the start of each step (time t, the step's dt or its estimate, a read-only
+        :class:`solver.features.motion.FluidView`): each AWAS paddle measures and updates its controller."""
+        t = float(t)
+        for a in self.awas:
+            if a.t0 != t:
+                self._awas_step(a, t, dt, fluid)
+
+    def _awas_step(self, a: _Awas, t: float, dt: float, fluid):
         """Start of a step at time t: measure, update the controller, set the velocity over the step."""
-        sim = self.sim
         ctrl = a.ctrl
         if a.t0 is not None:
             # Verlet: the step that just ended may have been longer or shorter than the dt we assumed
             ctrl.displacement = a.x0 + a.u * (t - a.t0)
-        if sim.ch.step == "symplectic":
-            dt = sim.dt_next
-        else:
-            dt = sim.last_dt if sim.last_dt > 0 else (self._dt_resume or sim.cfg.dtini_value)
         eta = math.nan
         if t > ctrl.start_awas or ctrl.record or a.zero is None:
-            nb_, n = sim.nbound, sim.n
-            z = surface_elevation(sim.pos[nb_:n], sim.rho[nb_:n], a.gauge_x(), a.y, a.zs, sim.cfg.h,
-                                  sim.cfg.massfluid, a.limit, sim.ch.dim == 2)
+            z = surface_elevation(fluid.pos, fluid.rho, a.gauge_x(), a.y, a.zs, fluid.h, fluid.massfluid, a.limit,
+                                  fluid.dim == 2)
             if a.zero is None:
                 a.zero = z - a.swl if math.isfinite(z) else 0.0
             eta = z - a.swl - a.zero
@@ -153,10 +155,9 @@ class MotionDriver:
             a.rows.append(ctrl.history[-1] + (a.gauge_x(),))
             ctrl.history.clear()
 
-    def motion(self, t: float, measure: bool = True):
-        """Displacements and velocities of the objects at t. At a step's start (t = sim.time, first call) each
-        AWAS paddle measures the surface and updates its controller, unless ``measure`` is False (positions for a
-        part file: the last step's velocity carried to t)."""
+    def motion(self, t: float):
+        """Displacements and velocities of the objects at t, without side effects: chains and pistons are functions
+        of time; an AWAS paddle moves at the velocity its controller set at the last step start."""
         t = float(t)
         disp, vel = self._disp, self._vel
         disp[:] = 0.0
@@ -171,8 +172,6 @@ class MotionDriver:
             disp[k] += pm.direction * float(pm.displacement(t))
             vel[k] += pm.direction * float(pm.velocity(t))
         for a in self.awas:
-            if measure and self.sim is not None and a.t0 != t and abs(t - self.sim.time) <= 1e-12 * max(1.0, t):
-                self._awas_step(a, t)
             if a.t0 is None:
                 x, u = 0.0, 0.0
             else:
@@ -204,9 +203,8 @@ class MotionDriver:
             a.rows = []
 
     def restart_state(self) -> dict:
+        """The AWAS controllers' state (keys ``motion_awas<k>_*``; the solver adds ``motion_last_dt``)."""
         st = {}
-        if self.awas and self.sim is not None:
-            st["motion_last_dt"] = float(self.sim.last_dt)
         for i, a in enumerate(self.awas):
             for key in AWAS_STATE:
                 st[f"motion_awas{i}_{key.strip('_')}"] = float(getattr(a.ctrl, key))
@@ -220,7 +218,6 @@ class MotionDriver:
         return st
 
     def load_restart_state(self, st: dict, time: float):
-        self._dt_resume = float(st.get("motion_last_dt", 0.0))
         for i, a in enumerate(self.awas):
             c = a.ctrl
             for key in AWAS_STATE:

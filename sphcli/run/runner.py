@@ -19,7 +19,7 @@ import h5py
 import numpy as np
 
 from solver.simulation import Simulation, UnstableRun, set_threads
-from solver.integrators import REASONS
+from solver.codes import REASONS
 
 from sphcli.casedef import load_resolved_case
 from sphcli.errors import SimulationError, UserError
@@ -56,12 +56,10 @@ class Run:
             mdbc = {"normals": init.extra["normal"], "bdist": init.extra["bdist"]}
         from sphcli.run.motion import build_motion_driver
         self.motion = build_motion_driver(self.case, init, self.outdir, h=self.cfg.h, log=log)
-        if self.motion is not None:
-            mdbc["moving_obj"] = self.motion.moving_obj
+        if self.motion is not None:     # the moving particles and their motion provider
+            mdbc.update(moving_obj=self.motion.moving_obj, motion=self.motion)
         # adopt: the solver takes the float64 positions of the initial file instead of copying them (start-up peak)
         self.sim = Simulation(self.cfg, init.pos, init.vel, init.rhop, init.idp, is_bound, adopt=True, **mdbc)
-        if self.motion is not None:
-            self.motion.attach(self.sim)
         # the solver holds the state now (its positions are the initial file's array, adopted): keep only the case
         # facts of the initial file (memory per particle)
         del is_bound, mdbc
@@ -105,9 +103,7 @@ class Run:
                         mkblocks=self.case.mkblocks)
 
     def _write_restart(self, part: int):
-        st = self.sim.restart_state(copy=False)
-        if self.motion is not None:
-            st.update(self.motion.restart_state())
+        st = self.sim.restart_state(copy=False)     # the one record: solver state, features, motion provider
         with atomic_path(self.datadir / f"Restart_{part:04d}.h5") as tmp:
             with h5py.File(tmp, "w") as f:
                 for k, v in st.items():
@@ -172,9 +168,7 @@ class Run:
         with h5py.File(restarts[part], "r") as f:
             st = {k: f[k][()] for k in f.keys()}
             st.update({k: f.attrs[k] for k in f.attrs.keys()})
-        self.sim.load_restart_state(st)
-        if self.motion is not None:
-            self.motion.load_restart_state(st, self.sim.time)
+        self.sim.load_restart_state(st)            # the motion provider's state included
         self.part = part
         # parts, exclusions and statistics after the resume point belong to the abandoned run
         for p in list(parts):

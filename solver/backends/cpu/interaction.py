@@ -19,10 +19,12 @@ import functools
 
 import numba as nb
 
-from .config import Choices
-from .kernels import kernel_functions
-from .terms.density_diffusion import ddt_function, ddt_off_near_boundary
-from .terms.viscosity import viscosity_function
+from solver.config import Choices
+from solver.kernels import kernel_functions
+from solver.terms.density_diffusion import ddt_function, ddt_off_near_boundary
+from solver.terms.viscosity import viscosity_function
+
+from .neighbours import cell_coords, cell_row_range, neighbour_window
 
 
 @functools.lru_cache(maxsize=None)
@@ -38,7 +40,6 @@ def build_interaction(choices: Choices):
 
     @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"})
     def fluid_forces(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, gradvel, tau):
-        xmin, ymin, zmin, inv_cs, ncx, ncy, ncz = g
         for i in nb.prange(nbound, n):
             xi = pos[i, 0]
             yi = pos[i, 1]
@@ -48,10 +49,7 @@ def build_interaction(choices: Choices):
             wi = vel[i, 2]
             rhoi = rho[i]
             pi = press[i]
-            c = cell[i]
-            ix = c % ncx
-            iz = c // (ncx * ncy)
-            iy = (c // ncx) % ncy
+            ix, iy, iz = cell_coords(cell[i], g)
             axi = 0.0
             ayi = 0.0
             azi = 0.0
@@ -73,8 +71,7 @@ def build_interaction(choices: Choices):
                 t3 = tau[i, 3]
                 t4 = tau[i, 4]
                 t5 = tau[i, 5]
-            x_lo = max(ix - reach, 0)
-            x_hi = min(ix + reach, ncx - 1)
+            x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
             for side in range(2):
                 # side 0: fluid neighbours; side 1: boundary neighbours (their mass, ViscoBoundFactor, no DDT,
                 # no SPS stress of their own). Loop-invariant, so the j loop itself has no branch on it.
@@ -86,10 +83,10 @@ def build_interaction(choices: Choices):
                     cs = bcs
                     mj = C.massb
                     coef = C.visco_bound
-                for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
-                    for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                        row = (cz * ncy + cy) * ncx
-                        for j in range(cs[row + x_lo], cs[row + x_hi + 1]):
+                for cz in range(z_lo, z_hi + 1):
+                    for cy in range(y_lo, y_hi + 1):
+                        j0, j1 = cell_row_range(cs, cz, cy, x_lo, x_hi, g)
+                        for j in range(j0, j1):
                             dx = xi - pos[j, 0]
                             dz = zi - pos[j, 2]
                             dy = yi - pos[j, 1] if three_d else 0.0
@@ -150,7 +147,6 @@ def build_interaction(choices: Choices):
 
     @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"})
     def bound_forces(pos, vel, rho, cell, bstart, bend, fcs, g, C, ar, viscdt):
-        xmin, ymin, zmin, inv_cs, ncx, ncy, ncz = g
         for i in nb.prange(bstart, bend):
             xi = pos[i, 0]
             yi = pos[i, 1]
@@ -158,18 +154,14 @@ def build_interaction(choices: Choices):
             ui = vel[i, 0]
             vi = vel[i, 1]
             wi = vel[i, 2]
-            c = cell[i]
-            ix = c % ncx
-            iz = c // (ncx * ncy)
-            iy = (c // ncx) % ncy
+            ix, iy, iz = cell_coords(cell[i], g)
             ari = 0.0
             vdt = 0.0
-            x_lo = max(ix - reach, 0)
-            x_hi = min(ix + reach, ncx - 1)
-            for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
-                for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                    row = (cz * ncy + cy) * ncx
-                    for j in range(fcs[row + x_lo], fcs[row + x_hi + 1]):
+            x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
+            for cz in range(z_lo, z_hi + 1):
+                for cy in range(y_lo, y_hi + 1):
+                    j0, j1 = cell_row_range(fcs, cz, cy, x_lo, x_hi, g)
+                    for j in range(j0, j1):
                         dx = xi - pos[j, 0]
                         dz = zi - pos[j, 2]
                         dy = yi - pos[j, 1] if three_d else 0.0

@@ -1,14 +1,5 @@
-"""Laminar + SPS: Smagorinsky sub-particle-scale stress (Dalrymple & Rogers 2006; Gotoh et al. 2001).
-
-Velocity gradient from the neighbours, grad v_i = sum_j V_j (v_j - v_i) (x) grad_i W, stored per particle as
-(xx, xy, xz, yy, yz, zz) with the off-diagonal entries holding du/dy + dv/dx (twice the strain rate).
-With |S|^2 = 2 S:S, the eddy viscosity nu_t = (Cs dp)^2 |S| and the stress (divided by rho^2, as it enters
-the momentum equation dv_i/dt += sum_j m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad_i W):
-
-    tau/rho^2 = (2 nu_t S - (2/3) nu_t div(v) I - (2/3) CI dp^2 |S|^2 I) / rho,   Cs = 0.12, CI = 0.0066.
-
-The stress is computed after each interaction from its velocity gradient and used in the next one.
-"""
+"""The SPS stress update on the CPU (numba): tau from the velocity gradient the pair loop stored; the equations and
+the papers are in :mod:`solver.features.sps`."""
 import math
 
 import numba as nb

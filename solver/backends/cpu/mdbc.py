@@ -1,41 +1,9 @@
-"""Modified dynamic boundary conditions (mDBC; English et al. 2022, Comput. Part. Mech. 9, 911-925).
+"""The mDBC ghost-node density kernel on the CPU (numba); the model, its equations and its paper are in
+:mod:`solver.boundary.mdbc`.
 
-Each boundary particle b has a unit normal n_b (into the fluid) and the distance d_b from it to the boundary
-interface (half a dp beyond the outermost boundary layer). Its ghost node is the mirror of b across the interface,
-``x_g = x_b + 2 d_b n_b``. Before every interaction :func:`build_mdbc`'s kernel sets, for every boundary particle,
-
-* at the ghost node, from the FLUID particles j only (V_j = m_j / rho_j, r = x_g - x_j, W = W(r), grad W = F(r) r),
-  the first-order kernel-corrected density and density gradient (Liu & Liu 2006): with the Taylor expansion
-  rho_j = rho_g - grad(rho)_g . r, weighting by V_j W and by V_j grad W gives the (dim+1) x (dim+1) system
-
-      [ sum V W        -sum V W r^T      ] [ rho_g        ]   [ sum m W      ]
-      [ sum V grad W   -sum V grad W r^T ] [ grad(rho)_g  ] = [ sum m grad W ]
-
-* then ``rho_b = rho_g + grad(rho)_g . (x_b - x_g)`` (the ghost value extrapolated back along the normal: exact for
-  a hydrostatic field, whatever the layer);
-* when |det| of that matrix is below ``det_limit`` (1e-3, DualSPHysics's default: the matrix is dimensionless in
-  its determinant, ~1 for a full support, so 1e-3 means the fluid covers only a sliver of the ghost's support),
-  the Shepard (zeroth-order) value ``sum m W / sum V W`` at the ghost node, not extrapolated; the same when the
-  kernel sum ``sum V W`` at the ghost is below 0.5 (``FIRST_ORDER_SUM``; our addition, MeasureTool's kclimit):
-  there a few fluid particles (a thin surge front) can give a matrix above the determinant limit but a gradient so
-  poorly determined that extrapolating it over the ghost distance (up to ~9 dp for a 5th layer) gives densities far
-  outside the fluid's (seen in cases/mdbc_bed2d at dp 0.04: 1500 kg/m^3 from one fluid neighbour);
-* with no fluid in the ghost's support, or a kernel sum ``sum V W`` below ``sum_limit`` (DualSPHysics's
-  MdbcThreshold, default 0), rho0.
-
-The extrapolated value is limited to the range of the fluid densities in the ghost's support, widened by
-``rho0 |g| (2 d_b + 2h) / c0^2`` (the hydrostatic density change over the extrapolation distance plus a kernel
-radius), a min/max limiter in the spirit of Barth & Jespersen (1989) and our addition: without it a surge front
-hitting a slope (cases/mdbc_bed2d) extrapolated a poorly determined gradient to 1350-1500 kg/m^3 in a deep layer;
-with it a still fluid is still reproduced exactly (the tests check a linear field to 1e-6).
-
-As with DBC the result is never below rho0 (our choice, documented: it keeps walls from pulling on the fluid at a
-free surface where the extrapolation can undershoot). SlipMode 1 (the only one supported): the boundary velocity
-stays the prescribed one (0 for fixed walls, the motion's for moving ones), so nothing else changes; the fluid sees
-boundary particles in the pair loop exactly as with DBC. The boundary continuity equation (DBC) is not used.
-
-The kernel is compiled per :class:`solver.config.Choices` (kernel, dimension, cell reach) and only built for scenes
-with ``boundary == "mdbc"``.
+:func:`build_mdbc` compiles ``mdbc_density`` per :class:`solver.config.Choices` (kernel, dimension, cell reach); it
+is only built for scenes with ``boundary == "mdbc"``. The ghost node's neighbours are walked with the shared
+:func:`.neighbours.neighbour_window` / :func:`.neighbours.cell_row_range`.
 """
 from __future__ import annotations
 
@@ -45,12 +13,13 @@ import math
 import numba as nb
 import numpy as np
 
-from .config import Choices
-from .kernels import kernel_functions
+from solver.codes import BOUND_OUT
+from solver.config import Choices
+from solver.kernels import kernel_functions
 
-DET_LIMIT = 1e-3
+from .neighbours import cell_row_range, neighbour_window
+
 FIRST_ORDER_SUM = 0.5  # kernel sum at the ghost below which the gradient is not trusted (Shepard instead)
-BOUND_OUT = 5          # integrators.BOUND_OUT: boundary density above RhopOutMax (fatal)
 
 
 @functools.lru_cache(maxsize=None)
@@ -63,7 +32,7 @@ def build_mdbc(choices: Choices):
 
     @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"})
     def mdbc_density(pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code):
-        xmin, ymin, zmin, inv_cs, ncx, ncy, ncz = g
+        xmin, ymin, zmin, inv_cs = g[0], g[1], g[2], g[3]
         g_abs = math.sqrt(C.gx * C.gx + C.gy * C.gy + C.gz * C.gz)
         for i in nb.prange(nbound):
             two_d = 2.0 * bdist[i]
@@ -79,14 +48,11 @@ def build_mdbc(choices: Choices):
             A = np.zeros((m, m + 1))
             rmin = math.inf
             rmax = -math.inf        # augmented (matrix | right-hand side); unknowns rho, d/dx, (d/dy), d/dz
-            x_lo = max(ix - reach, 0)
-            x_hi = min(ix + reach, ncx - 1)
-            for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
-                for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                    row = (cz * ncy + cy) * ncx
-                    if x_lo > x_hi:
-                        continue
-                    for j in range(fcs[row + x_lo], fcs[row + x_hi + 1]):
+            x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
+            for cz in range(z_lo, z_hi + 1):
+                for cy in range(y_lo, y_hi + 1):
+                    j0, j1 = cell_row_range(fcs, cz, cy, x_lo, x_hi, g)
+                    for j in range(j0, j1):
                         dx = gx - pos[j, 0]
                         dz = gz - pos[j, 2]
                         dy = gy - pos[j, 1] if three_d else 0.0
@@ -191,13 +157,3 @@ def build_mdbc(choices: Choices):
 
     return mdbc_density
 
-
-def check_normals(normal, bdist, nbound: int) -> None:
-    """ValueError unless the boundary normals are finite, of the right shape and the distances are >= 0."""
-    if normal.shape != (nbound, 3) or bdist.shape != (nbound,):
-        raise ValueError(f"mDBC: normals {normal.shape} / bdist {bdist.shape} do not match {nbound} boundary "
-                         f"particles")
-    if not (np.all(np.isfinite(normal)) and np.all(np.isfinite(bdist))):
-        raise ValueError("mDBC: boundary normals or distances are not finite")
-    if np.any(bdist < 0):
-        raise ValueError("mDBC: negative boundary-interface distance")

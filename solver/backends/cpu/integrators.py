@@ -9,10 +9,10 @@
                  rho^{n+1} = rho^n (2 - eps)/(2 + eps),  eps = -(drho^{n+1/2}/rho^{n+1/2}) dt.
 * Boundary particles (DBC) only update their density, never below rho0.
 
-Each fluid update also computes the particle's new cell and an exclusion code:
-``0`` kept, ``1`` density outside [RhopOutMin, RhopOutMax], ``2`` left the domain, ``3`` moved more than 0.9 of a
-cell in one step, ``4`` NaN or infinite value (fatal). Excluded particles get the sentinel cell and drop out at
-the next sort. Boundary codes: ``5`` boundary density out of range (fatal).
+Each fluid update also computes the particle's new cell and an exclusion code (:mod:`solver.codes`). Excluded
+particles get the sentinel cell and drop out at the next sort. Also here, on the CPU (numba): the Tait pressure of
+each particle before an interaction (:func:`pressure`, :mod:`solver.terms.eos`) and the maxima the time step is
+computed from (:func:`step_maxima`).
 """
 from __future__ import annotations
 
@@ -21,13 +21,10 @@ import math
 import numba as nb
 import numpy as np
 
-from .neighbours import cell_of
-from .terms.eos import tait_pressure
+from solver.codes import BOUND_OUT, MOVED_TOO_FAR, NOT_FINITE, OK, OUT_OF_DOMAIN, RHOP_OUT
+from solver.terms.eos import tait_pressure
 
-OK, RHOP_OUT, OUT_OF_DOMAIN, MOVED_TOO_FAR, NOT_FINITE, BOUND_OUT = 0, 1, 2, 3, 4, 5
-REASONS = {RHOP_OUT: "density out of range", OUT_OF_DOMAIN: "left the domain",
-           MOVED_TOO_FAR: "moved too far in one step", NOT_FINITE: "NaN or infinite value",
-           BOUND_OUT: "boundary density out of range"}
+from .neighbours import cell_of
 
 
 @nb.njit(cache=True, inline="always")
@@ -163,7 +160,7 @@ def symplectic_bound(rho, rhopre, ar, start, end, dt, stage, rhop0, rhomax, code
 
 
 @nb.njit(cache=True, parallel=True)
-def prepare(rho, start, end, b, inv_rhop0, gamma, press):
+def pressure(rho, start, end, b, inv_rhop0, gamma, press):
     """Pressure from the Tait equation, once per particle per interaction."""
     for i in nb.prange(start, end):
         press[i] = tait_pressure(rho[i], b, inv_rhop0, gamma)

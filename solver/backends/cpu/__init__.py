@@ -1,0 +1,76 @@
+"""The CPU backend: numba loops, parallel over particles (``prange``), compiled once per choice set and cached on disk.
+
+* :mod:`.neighbours`   cells, counting sort, permutation, and the neighbour-cell walk the pair loops share
+* :mod:`.interaction`  the pair loop: ``fluid_forces`` and DBC's ``bound_forces``, specialised on the Choices
+* :mod:`.integrators`  Verlet and symplectic updates fused with the exclusion checks; Tait pressure; dt maxima
+* :mod:`.mdbc`         the mDBC ghost-node density
+* :mod:`.sps`, :mod:`.motion`  the SPS stress update; the rigid translation of moving boundaries
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from solver.backends import Backend
+from solver.config import Choices
+
+from . import integrators as integ
+from . import neighbours
+from .interaction import build_interaction
+from .motion import rigid_translation
+from .sps import compute_sps_tau
+
+
+class CpuBackend(Backend):
+    name = "cpu"
+
+    def __init__(self, choices: Choices):
+        self.choices = choices
+        self.fluid_forces, self.bound_forces = build_interaction(choices)   # compiled at first call, cached
+        self._mdbc = None
+        self.nchunk = max(1, nb.get_num_threads())   # chunks of the parallel dt reduction
+
+    def empty(self, shape, dtype=np.float64):
+        return np.empty(shape, dtype=dtype)
+
+    def zeros(self, shape, dtype=np.float64):
+        return np.zeros(shape, dtype=dtype)
+
+    def cells(self, pos, start, end, g, cell):
+        neighbours.compute_cells(pos, start, end, g, cell)
+
+    def sort(self, cell, start, end, ncells, cellstart, order, counts) -> int:
+        return neighbours.counting_sort(cell, start, end, ncells, cellstart, order, counts)
+
+    def permute(self, arr, order, start, end, scratch):
+        if arr.ndim == 1:
+            neighbours.permute_1d(arr, order, start, end, scratch)
+        else:
+            neighbours.permute_rows(arr, order, start, end, scratch)
+
+    def pressure(self, rho, start, end, C, press):
+        integ.pressure(rho, start, end, C.b, C.inv_rhop0, C.gamma, press)
+
+    # fluid_forces, bound_forces: the compiled closures themselves (instance attributes set in __init__)
+
+    verlet_fluid = staticmethod(integ.verlet_fluid)
+    verlet_bound = staticmethod(integ.verlet_bound)
+    symplectic_predictor = staticmethod(integ.symplectic_predictor_fluid)
+    symplectic_corrector = staticmethod(integ.symplectic_corrector_fluid)
+    symplectic_bound = staticmethod(integ.symplectic_bound)
+    sps_tau = staticmethod(compute_sps_tau)
+    rigid_translation = staticmethod(rigid_translation)
+
+    def step_maxima(self, ace, vel, viscdt, fstart, vstart, end):
+        return integ.step_maxima(ace, vel, viscdt, fstart, vstart, end, self.nchunk)
+
+    def mdbc_density(self, pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code):
+        if self._mdbc is None:                       # built for mDBC scenes only
+            from .mdbc import build_mdbc
+            self._mdbc = build_mdbc(self.choices)
+        self._mdbc(pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code)
+
+
+def set_threads(n: int | None):
+    if n:
+        nb.set_num_threads(min(int(n), nb.config.NUMBA_NUM_THREADS))

@@ -1,0 +1,112 @@
+"""Cell-linked neighbour search on the CPU (numba): cell of each particle, stable counting sort of a block by cell,
+permutation of the arrays that follow the particles, and the cell window the pair loops walk.
+
+The grid and the block layout are described in :mod:`solver.grid`. :func:`neighbour_window` and
+:func:`cell_row_range` are the one definition of the neighbour-cell walk that the three pair loops share (the fluid
+and boundary sides of :mod:`.interaction`, the ghost nodes of :mod:`.mdbc`); they are inlined, so each loop compiles
+to the same machine code as when the bounds were written out in it.
+"""
+from __future__ import annotations
+
+import numba as nb
+
+
+@nb.njit(cache=True, inline="always")
+def cell_of(x, y, z, g):
+    """Cell index of a position, or ncells when outside the grid (NaN positions land there too)."""
+    xmin, ymin, zmin, inv_cs, ncx, ncy, ncz = g
+    fx = (x - xmin) * inv_cs
+    fy = (y - ymin) * inv_cs
+    fz = (z - zmin) * inv_cs
+    ncells = ncx * ncy * ncz
+    if not (fx >= 0.0 and fx < ncx and fz >= 0.0 and fz < ncz):
+        return ncells
+    ix = int(fx)
+    iz = int(fz)
+    if ncy == 1:
+        return iz * ncx + ix
+    if not (fy >= 0.0 and fy < ncy):
+        return ncells
+    return (iz * ncy + int(fy)) * ncx + ix
+
+
+@nb.njit(cache=True, inline="always")
+def cell_coords(c, g):
+    """(ix, iy, iz) of the cell index c (c = (iz ncy + iy) ncx + ix)."""
+    ncx = g[4]
+    ncy = g[5]
+    return c % ncx, (c // ncx) % ncy, c // (ncx * ncy)
+
+
+@nb.njit(cache=True, inline="always")
+def neighbour_window(ix, iy, iz, reach, g):
+    """The cells within ``reach`` cells of (ix, iy, iz), clipped to the grid: (x_lo, x_hi, y_lo, y_hi, z_lo, z_hi),
+    inclusive. A point outside the grid (an mDBC ghost node may be) can clip to an empty x range: then the z range
+    is made empty too, so the walk visits nothing."""
+    ncx = g[4]
+    ncy = g[5]
+    ncz = g[6]
+    x_lo = max(ix - reach, 0)
+    x_hi = min(ix + reach, ncx - 1)
+    z_lo = max(iz - reach, 0)
+    z_hi = min(iz + reach, ncz - 1)
+    if x_lo > x_hi:
+        z_hi = z_lo - 1
+    return x_lo, x_hi, max(iy - reach, 0), min(iy + reach, ncy - 1), z_lo, z_hi
+
+
+@nb.njit(cache=True, inline="always")
+def cell_row_range(cellstart, cz, cy, x_lo, x_hi, g):
+    """The particles of the cells x_lo..x_hi of row (cy, cz): one contiguous index range [j0, j1) of the block that
+    ``cellstart`` indexes (particles are sorted by cell)."""
+    row = (cz * g[5] + cy) * g[4]
+    return cellstart[row + x_lo], cellstart[row + x_hi + 1]
+
+
+@nb.njit(cache=True, parallel=True)
+def compute_cells(pos, start, end, g, cell):
+    for i in nb.prange(start, end):
+        cell[i] = cell_of(pos[i, 0], pos[i, 1], pos[i, 2], g)
+
+
+@nb.njit(cache=True)
+def counting_sort(cell, start, end, ncells, cellstart, order, counts):
+    """Stable counting sort of the block [start, end) by cell.
+
+    Fills ``order[start:end]`` (new position -> old index) and ``cellstart[0..ncells]`` (absolute index of the
+    first particle of each cell; ``cellstart[ncells]`` is the end of the valid particles). Returns that end.
+    """
+    for c in range(ncells + 2):
+        counts[c] = 0
+    for i in range(start, end):
+        counts[cell[i] + 1] += 1
+    for c in range(1, ncells + 2):
+        counts[c] += counts[c - 1]
+    for c in range(ncells + 1):
+        cellstart[c] = start + counts[c]
+    for i in range(start, end):
+        c = cell[i]
+        order[start + counts[c]] = i
+        counts[c] += 1
+    return cellstart[ncells]
+
+
+@nb.njit(cache=True, parallel=True)
+def permute_rows(arr, order, start, end, scratch):
+    """arr[start:end] = arr[order[start:end]] (rows), through a scratch buffer of arr's shape."""
+    m = arr.shape[1]
+    for k in nb.prange(start, end):
+        o = order[k]
+        for c in range(m):
+            scratch[k, c] = arr[o, c]
+    for k in nb.prange(start, end):
+        for c in range(m):
+            arr[k, c] = scratch[k, c]
+
+
+@nb.njit(cache=True, parallel=True)
+def permute_1d(arr, order, start, end, scratch):
+    for k in nb.prange(start, end):
+        scratch[k] = arr[order[k]]
+    for k in nb.prange(start, end):
+        arr[k] = scratch[k]
