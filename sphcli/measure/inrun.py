@@ -129,6 +129,7 @@ class InRunGauges:
         self.h = float(self.c["h"])
         self.dp = float(self.c["dp"])
         self.massfluid = float(self.c["massfluid"])
+        self.kernel = str(self.c.get("kernel", "wendland"))   # the case's kernel (solver's functions)
         allp = [g.points for g in gauges]
         self._pts = np.vstack(allp) if allp else np.zeros((0, 3))
         self._lo = self._pts.min(axis=0) - 2.0 * self.h if len(self._pts) else None
@@ -139,7 +140,8 @@ class InRunGauges:
     @classmethod
     def from_spec(cls, spec, constants, outdir):
         """The gauges of a :class:`sphcli.casedef.gauges.GaugesSpec` (the case's typed ``<gauges>``; None -> None).
-        ``constants``: a mapping with dp, h, massfluid, data2d and optionally timeout / timemax (the run's)."""
+        ``constants``: a mapping with dp, h, massfluid, data2d and optionally timeout / timemax (the run's) and
+        kernel ("wendland" or "cubic", the case's; Wendland by default)."""
         if spec is None:
             return None
         c = constants
@@ -206,7 +208,7 @@ class InRunGauges:
         need_pts = [g for g in due if g.kind in ("swl", "vel")]
         if need_pts:
             pts = np.vstack([g.points for g in need_pts])
-            s0, ms, fs, _ = kernel_sums(pts, p, vol, mass, v, self.h, self.dim == 2, cells)
+            s0, ms, fs, _ = kernel_sums(pts, p, vol, mass, v, self.h, self.dim == 2, cells, kernel=self.kernel)
         k0 = 0
         for g in due:
             if g.kind == "swl":

@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from solver.waves.motion import MotionChain
+from solver.config import KERNELS
 
 from sphcli.errors import CaseError
 from sphcli.io.atomic import atomic_write_text
@@ -59,10 +59,11 @@ AWAS_STATE = ("displacement", "velocity", "u_corr_prev", "active", "drift_active
               "n_limited")
 
 
-def surface_elevation(pos, rho, x, y, zs, h, massfluid, limit, data2d):
+def surface_elevation(pos, rho, x, y, zs, h, massfluid, limit, data2d, kernel="wendland"):
     """z of the free surface on the vertical line (x, y, zs) from fluid particles ``pos`` (n, 3), ``rho`` (n,):
-    kernel-summed mass at each z compared with ``limit`` [kg/m^dim] (see :mod:`sphcli.measure.inrun`). Only the
-    particles within 2h of the line are used. Returns nan when the line holds no fluid."""
+    kernel-summed mass (the case's ``kernel``, the solver's functions) at each z compared with ``limit``
+    [kg/m^dim] (see :mod:`sphcli.measure.inrun`). Only the particles within 2h of the line are used. Returns nan
+    when the line holds no fluid."""
     from sphcli.measure.core import surface_from_mass
     from sphcli.measure.kernel import CellList, kernel_sums
     sel = np.abs(pos[:, 0] - x) <= 2.0 * h
@@ -75,7 +76,8 @@ def surface_elevation(pos, rho, x, y, zs, h, massfluid, limit, data2d):
     mass = np.full(len(idx), massfluid)
     vol = mass / np.maximum(rho[idx], 1e-12)
     pts = np.column_stack([np.full(len(zs), x), np.full(len(zs), y), zs])
-    _, ms, _, _ = kernel_sums(pts, p, vol, mass, np.zeros((len(idx), 0)), h, data2d, CellList(p, 2.0 * h, data2d))
+    _, ms, _, _ = kernel_sums(pts, p, vol, mass, np.zeros((len(idx), 0)), h, data2d, CellList(p, 2.0 * h, data2d),
+                              kernel=kernel)
     if ms[0] < limit:
         return math.nan
     return surface_from_mass(zs, ms, limit)
@@ -84,8 +86,8 @@ def surface_elevation(pos, rho, x, y, zs, h, massfluid, limit, data2d):
 class _Awas:
     """One AWAS paddle: controller, gauge line and the step bookkeeping."""
 
-    def __init__(self, obj, piston, ctrl, face_x, zs, limit, y, swl, mk):
-        self.obj, self.piston, self.ctrl = obj, piston, ctrl
+    def __init__(self, obj, piston, ctrl, face_x, zs, limit, y, swl, mk, kernel="wendland"):
+        self.obj, self.piston, self.ctrl, self.kernel = obj, piston, ctrl, kernel
         self.face_x, self.zs, self.limit, self.y, self.swl, self.mk = face_x, zs, limit, y, swl, mk
         self.zero = None        # still-water reading of the gauge minus swl (measured at the first step)
         self.t0 = None          # start time of the current step
@@ -141,7 +143,7 @@ class MotionDriver:
         eta = math.nan
         if t > ctrl.start_awas or ctrl.record or a.zero is None:
             z = surface_elevation(fluid.pos, fluid.rho, a.gauge_x(), a.y, a.zs, fluid.h, fluid.massfluid, a.limit,
-                                  fluid.dim == 2)
+                                  fluid.dim == 2, a.kernel)
             if a.zero is None:
                 a.zero = z - a.swl if math.isfinite(z) else 0.0
             eta = z - a.swl - a.zero
@@ -278,6 +280,7 @@ def check_motion(case, init, h=None, log=None, record_awas=False):
     motion, paddles = case.motion, case.wavepaddles
     if not motion.objects and not paddles.pistons:
         return None
+    kernel = KERNELS.get(int(case.parameters.get("Kernel") or 2), "wendland")   # AWAS gauges sum with it
     blocks = case.bound_blocks()
     # paddles must name an existing, moving boundary mk
     for p in paddles.pistons:
@@ -344,14 +347,14 @@ def check_motion(case, init, h=None, log=None, record_awas=False):
             zmin, zmax = a.gauge_z_range(lo[2], hi[2])
             zs = np.arange(zmin, zmax + 1e-9 * max(1.0, abs(zmax)), a.gaugedp * dp)
             limit = a.mass_limit_coef(data2d) * float(c.massfluid) / dp ** (2 if data2d else 3)
-            aw = _Awas(k, p, ctrl, face_x, zs, limit, a.gaugey, a.swl, p.mkbound)
+            aw = _Awas(k, p, ctrl, face_x, zs, limit, a.gaugey, a.swl, p.mkbound, kernel)
             gx = aw.gauge_x()
             if not (lo[0] <= gx <= hi[0]) or (not data2d and not (lo[1] <= a.gaugey <= hi[1])):
                 raise CaseError(f"AWAS gauge of mkbound {p.mkbound} at x = {gx:.4g} m, y = {a.gaugey:g} m is outside "
                                 f"the simulation domain", file=a.file or p.file, line=a.line or p.line,
                                 element="awas_zsurf")
             z = surface_elevation(init.pos[is_fluid], init.rhop[is_fluid].astype(float), gx, a.gaugey, zs, h,
-                                  float(c.massfluid), limit, data2d)
+                                  float(c.massfluid), limit, data2d, kernel)
             if not math.isfinite(z):
                 raise CaseError(f"AWAS gauge of mkbound {p.mkbound} at x = {gx:.4g} m, y = {a.gaugey:g} m, z "
                                 f"{zmin:g} .. {zmax:g} m is not in the fluid at t = 0 (check gaugex, gaugey, "

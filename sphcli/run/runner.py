@@ -79,7 +79,8 @@ class Run:
         if self.case.gauges is None:
             return None
         from sphcli.measure.inrun import InRunGauges
-        c = dict(self.case.constants, timeout=self.tout, timemax=self.tmax, h=self.cfg.h)
+        c = dict(self.case.constants, timeout=self.tout, timemax=self.tmax, h=self.cfg.h,
+                 kernel=self.cfg.choices.kernel)
         return InRunGauges.from_spec(self.case.gauges, c, self.outdir)
 
     def _sample_gauges(self):
