@@ -9,9 +9,11 @@ Fluctuations u' = u - <u> (phase average repeated each period) feed the spectra 
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from sphcli.errors import UserError
+
+# numpy's (2.0+; trapz before): scipy.integrate would cost every `sph analyse` call about a second of imports
+trapezoid = getattr(np, "trapezoid", None) or np.trapz
 
 
 def _whole_periods(t, T, t0, nwaves):

@@ -20,7 +20,6 @@ import math
 
 import numba as nb
 import numpy as np
-from scipy import signal
 
 from solver.kernels import kernel_constants, kernel_functions
 from solver.backends.cpu.jitcache import stable_cache
@@ -125,6 +124,7 @@ def spectrum(t, up, nperseg=None):
     """Welch spectrum of a fluctuation series: (sigma [rad/s], S(sigma) [units^2 s/rad])."""
     tt, uu, dt = uniform(t, up)
     nper = nperseg or min(len(uu), max(16, len(uu) // 8))
+    from scipy import signal    # imported here: a second of start-up that only the spectra need
     f, s = signal.welch(uu, fs=1.0 / dt, nperseg=nper, detrend="constant")
     return 2 * math.pi * f[1:], s[1:] / (2 * math.pi)
 
