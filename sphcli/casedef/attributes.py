@@ -37,6 +37,8 @@ _PISTON_SETTINGS = {"mkbound", "start", "duration", "depth", "waveorder", "waveh
 _AWAS_SETTINGS = {"startawas", "swl", "elevation", "gaugey", "gaugezmin", "gaugezmax", "gaugedp", "coefmasslimit",
                   "savedata", "limitace"}
 _SEGMENT = {"id", "duration", "next"}
+_SOLITARY_SETTINGS = ({"mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves"}
+                      | {f"{k}{i}" for k in ("waveheight", "startcoef") for i in range(2, 11)})
 
 #: element key (``parent/tag`` or ``tag``) -> the attributes it takes (besides the informational ones)
 ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
@@ -103,6 +105,16 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     **{f"awas_zsurf/{k}": VALUE for k in _AWAS_SETTINGS},
     "awas_zsurf/gaugex": {"value", "valueh", "valuedp"},
     "awas_zsurf/correction": {"coefstroke", "coefperiod", "powerfunc"},
+    # wave paddles: solitary waves (sphcli.casedef.wavepaddles)
+    "wavepaddles/piston_solitary": _SOLITARY_SETTINGS,
+    **{f"piston_solitary/{k}": VALUE for k in _SOLITARY_SETTINGS},
+    "piston_solitary/pistondir": XYZ,
+    "piston_solitary/savemotion": {"time", "timedt", "xpos", "zpos"},
+    # damping zones (sphcli.casedef.damping)
+    "special/damping": set(), "damping/dampingzone": set(),
+    "dampingzone/limitmin": XYZ, "dampingzone/limitmax": XYZ, "dampingzone/overlimit": VALUE,
+    "dampingzone/redumax": VALUE, "dampingzone/factorxyz": XYZ, "dampingzone/domain": {"zmin", "zmax"},
+    **{f"domain/point{i}": {"x", "y"} for i in range(1, 5)},
     # in-run gauges
     **{f"{p}/{k}": VALUE for p in ("default", "swl", "velocity", "maxz")
        for k in ("computedt", "output", "outputdt", "savevtkpart")},
