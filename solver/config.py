@@ -90,6 +90,7 @@ class SolverConfig:
     data2dposy: float = 0.0
     sps_cs: float = 0.12          # Smagorinsky constant (Dalrymple & Rogers 2006)
     sps_ci: float = 0.0066        # Yoshizawa constant
+    damping: tuple = ()           # solver.features.damping.DampingZone, one per zone (none: no damping feature)
     extra: dict = field(default_factory=dict)
 
     @property

@@ -1,5 +1,6 @@
 """<execution><special>: sections sphcli does not read are refused by name (DualSPHysics's 09_WavesPiston
-CasePistonDamping_REG has a <damping> zone that gencase once accepted and sph run silently left out)."""
+CasePistonDamping_REG has a <damping> zone that gencase once accepted and sph run silently left out; damping zones
+are read now, tests/test_damping.py; <inout> stands for the sections still refused)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -30,13 +31,19 @@ def _with_special_child(tmp_path, xml):
     return src
 
 
-def test_damping_zone_is_refused_by_name(tmp_path):
-    src = _with_special_child(tmp_path, DAMPING)
+INOUT = """<inout>
+                <inoutzone />
+            </inout>
+            """
+
+
+def test_inout_is_refused_by_name(tmp_path):
+    src = _with_special_child(tmp_path, INOUT)
     with pytest.raises(NotSupportedError) as e:
         load_case_def(src)
     msg = str(e.value)
-    assert "<damping>" in msg and "not supported" in msg
-    line = next(n for n, t in enumerate(src.read_text().splitlines(), 1) if "<damping>" in t)
+    assert "<inout>" in msg and "not supported" in msg
+    line = next(n for n, t in enumerate(src.read_text().splitlines(), 1) if "<inout>" in t)
     assert f"Special_Def.xml:{line}" in msg
 
 

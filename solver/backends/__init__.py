@@ -108,6 +108,11 @@ class Backend:
         (:mod:`solver.features.motion`)."""
         raise NotImplementedError
 
+    def damping(self, pos, vel, start, end, dt, zones):
+        """Damping zones: scale the velocities of the fluid [start, end) by each zone's factors (rows of ``zones``,
+        :data:`solver.features.damping.ZONE_COLUMNS`; :mod:`solver.features.damping`)."""
+        raise NotImplementedError
+
 
 def make_backend(choices: Choices, name: str = "cpu") -> Backend:
     """The backend ``name`` for a scene's choices."""

@@ -10,6 +10,7 @@ import importlib
 FEATURES = (
     "solver.features.motion:MovingBoundaries",
     "solver.features.sps:SubParticleStress",
+    "solver.features.damping:Damping",
 )
 
 

@@ -43,6 +43,7 @@ from sphcli.casedef.parameters import DomainSpec, parse_parameters
 from sphcli.casedef.wavepaddles import MotionDef, WavePaddles, parse_motion, parse_wavepaddles
 from sphcli.casedef.xmlutil import Ctx, children, nearest, parse_xml
 from sphcli.casedef.special import check_special
+from sphcli.casedef.damping import parse_damping
 
 CASEDEF_CHILDREN = {"predefinition", "constantsdef", "mkconfig", "geometry", "motion", "normals", "initials",
                     "floatings", "properties"}
@@ -68,6 +69,7 @@ class CaseDef:
     motion: MotionDef = field(default_factory=MotionDef)
     wavepaddles: WavePaddles = field(default_factory=WavePaddles)
     gauges: GaugesSpec | None = None
+    damping: tuple = ()               # solver.features.damping.DampingZone per <dampingzone>
     draw_shapes: list = field(default_factory=list)   # DrawState.shapes: per paint (line, tag, mk, keys, shape)
     warnings: list = field(default_factory=list)      # 'warning: ...' lines (definition, clipped boxes)
 
@@ -189,6 +191,7 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     check_special(special, ctx)
     wavepaddles = parse_wavepaddles(special, ctx, gravity=gravity_abs(constants.gravity))
     gauges = parse_gauges(special, ctx)
+    damping = parse_damping(special, ctx)
 
     _check_mk_refs(motion, wavepaddles, mkconfig, ctx)
     lattice = Lattice(definition)
@@ -202,5 +205,5 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     return CaseDef(path=path, name=case_name(path), tree=tree, names=dict(ctx.names), constantsdef=constants,
                    mkconfig=mkconfig, definition=definition, lattice=lattice, parameters=parameters,
                    domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], motion=motion,
-                   wavepaddles=wavepaddles, gauges=gauges, draw_shapes=state.shapes,
+                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, draw_shapes=state.shapes,
                    warnings=definition_warnings(definition, ctx) + state.warnings)

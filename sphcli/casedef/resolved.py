@@ -6,9 +6,9 @@ edited by hand is checked as the original was, its errors naming ``OUT/Case.xml`
 from the particle file), ``parameters`` (key -> typed value, defaults applied), ``domain`` ((posmin xyz), (posmax
 xyz)), ``counts`` and ``mkblocks`` (as :mod:`sphcli.io.partio`), ``mkconfig`` (the mk mapping,
 :class:`~sphcli.casedef.mk.MkConfig`), ``motion`` (:class:`~sphcli.casedef.wavepaddles.MotionDef`),
-``wavepaddles`` (:class:`~sphcli.casedef.wavepaddles.WavePaddles`) and ``gauges``
-(:class:`~sphcli.casedef.gauges.GaugesSpec` or None). gencase builds the same object in memory before it writes
-anything, to check the case against its particles (:func:`sphcli.run.motion.check_motion`).
+``wavepaddles`` (:class:`~sphcli.casedef.wavepaddles.WavePaddles`), ``gauges``
+(:class:`~sphcli.casedef.gauges.GaugesSpec` or None) and ``damping`` (the zones, :mod:`sphcli.casedef.damping`).
+gencase builds the same object in memory before it writes anything, to check the case against its particles (:func:`sphcli.run.motion.check_motion`).
 
 It also reads a processed case XML written by DualSPHysics's GenCase (``cs0`` then follows from B, gamma and rhop0,
 and the domain from the particles when ``<execution><domain>`` is absent). ``<motion>`` files (mvfile) are looked
@@ -27,6 +27,7 @@ from sphcli.casedef.gauges import GaugesSpec, parse_gauges
 from sphcli.casedef.mk import MkConfig, refmotion_order
 from sphcli.casedef.parameters import parse_parameters
 from sphcli.casedef.special import check_special
+from sphcli.casedef.damping import parse_damping
 from sphcli.casedef.wavepaddles import MotionDef, WavePaddles, parse_motion, parse_wavepaddles
 from sphcli.casedef.xmlutil import Ctx, children, parse_xml
 
@@ -47,6 +48,7 @@ class ResolvedCase:
     motion: MotionDef = field(default_factory=MotionDef)
     wavepaddles: WavePaddles = field(default_factory=WavePaddles)
     gauges: GaugesSpec | None = None
+    damping: tuple = ()               # solver.features.damping.DampingZone per <dampingzone>
 
     def bound_blocks(self) -> dict:
         """Boundary mk blocks by mkbound."""
@@ -143,7 +145,7 @@ def load_resolved_case(outdir_or_xml) -> ResolvedCase:
                         domain=domain, counts=counts, mkblocks=mkblocks, mkconfig=_mkconfig(root, parts, ctx),
                         motion=parse_motion(casedef, ctx, base_dir=[xml_path.parent, Path.cwd()]),
                         wavepaddles=parse_wavepaddles(ex, ctx, gravity=constants.gravity_abs),
-                        gauges=parse_gauges(special, ctx))
+                        gauges=parse_gauges(special, ctx), damping=parse_damping(special, ctx))
 
 
 def _mkconfig(root, parts, ctx: Ctx) -> MkConfig:

@@ -36,10 +36,19 @@ def validate_cmd():
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
 @click.option("--symplectic", is_flag=True, help="StepAlgorithm 2 instead of the case's Verlet")
-def dambreak_cmd(dps, outdir, threads, symplectic):
+@click.option("--sweep", is_flag=True, help="run the dp list as a sweep (sph sweep: dask workers, OUT/sweep_dambreak/"
+              "sweep.csv and sweep_pareto.png)")
+@click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
+@click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
+def dambreak_cmd(dps, outdir, threads, symplectic, sweep, workers, scheduler):
     """2D dam-break front against Martin & Moyce (1952) and Koshizuka & Oka (1996), 0.4 <= T <= 2.5."""
     from sphcli.validation import dambreak
     out = Path(outdir)
+    if sweep:
+        from sphcli.sweep.validation import dambreak_sweep
+        dambreak_sweep(dps or (0.04, 0.02, 0.01), out, step="symplectic" if symplectic else "verlet",
+                       threads=threads, scheduler=scheduler, workers=workers, log=click.echo)
+        return
     rows = []
     for dp in dps or (0.04, 0.02, 0.01):
         click.echo(f"dam break dp {dp:g} ...", err=True)
@@ -111,8 +120,9 @@ def stiff_cmd(dp, outdir, threads):
 @click.option("--dp", "dps", multiple=True, type=float, help="particle spacings (default 0.02 0.01)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "all"]), default="hl", show_default=True,
-              help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; awas: wall + AWAS")
+@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "all"]), default="hl",
+              show_default=True, help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; "
+                                      "awas: wall + AWAS; damping: wall + damping zone, reflection")
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
@@ -138,5 +148,9 @@ def waves_cmd(dps, outdir, threads, check):
         report("awas", [dict(r, ratio=ratio) for _, r in sorted(res.items())],
                ["awas", "dp", "np", "wall", "x_antinode", "x_node", "x_node_theory", "reflection", "antinode_wall",
                 "spread", "E_gen", "E_tail", "ratio"], waves.plot_awas, res)
+    if check in ("damping", "all"):
+        res, refl = waves.damping_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
+        report("damping", [r for _, r in sorted(res.items())],
+               ["damping", "dp", "np", "wall", "reflection", "H_incident"], waves.plot_damping, res)
 
 COMMANDS = [validate_cmd]

@@ -121,7 +121,7 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2) -> tup
         rhopout_min=float(params["RhopOutMin"]), rhopout_max=float(params["RhopOutMax"]),
         parts_out_max=float(params.get("PartsOutMax") if params.get("PartsOutMax") is not None else 1.0),
         domain_min=tuple(map(float, lo)), domain_max=tuple(map(float, hi)),
-        data2dposy=float(c.data2dposy or 0.0))
+        data2dposy=float(c.data2dposy or 0.0), damping=tuple(getattr(case, "damping", ())))
     if boundary == "mdbc":       # MdbcThreshold: minimum kernel sum at the ghost node for a correction
         cfg.extra["mdbc_sum_limit"] = float(params.get("MdbcThreshold") or 0.0)
     if cfg.verlet_steps < 1:

@@ -475,6 +475,8 @@ class Run:
             self.log(f"resuming {self.outdir} from part {self.part} at t = {sim.time:.6g} s")
         for line in (self.motion.describe() if self.motion is not None else []):
             self.log(line)
+        for line in damping_lines(sim):
+            self.log(line)
         bar = None
         if self.progress:
             from tqdm import tqdm
@@ -534,3 +536,24 @@ def _row_part(row: str) -> int | None:
         return int(row.split(";", 1)[0])
     except ValueError:
         return None
+
+
+def damping_lines(sim) -> list[str]:
+    """One log line per damping zone: where it is, its law, and how many fluid particles it holds now (a zone with
+    none at the start is probably misplaced: said, not refused)."""
+    f = sim.feature("damping")
+    if f is None:
+        return []
+    out = []
+    pos = sim.pos[sim.nbound:sim.n]
+    for k, z in enumerate(f.zones):
+        held = int(np.count_nonzero(np.any(z.factor(pos, 1.0) != 1.0, axis=1))) if z.redumax > 0 else 0
+        where = " inside its <domain>" if z.domain is not None else ""
+        out.append(f"damping zone {k}: from {_pt(z.limitmin)} to {_pt(z.limitmax)} (+{z.overlimit:g} m), redumax "
+                   f"{z.redumax:g} 1/s, factorxyz {_pt(z.factorxyz)}; {held} fluid particles in it{where}"
+                   + ("" if held else " (warning: no fluid in the zone: check limitmin/limitmax)"))
+    return out
+
+
+def _pt(p) -> str:
+    return "(" + ", ".join(f"{float(v):g}" for v in p) + ")"

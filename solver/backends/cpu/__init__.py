@@ -4,7 +4,8 @@
 * :mod:`.interaction`  the pair loop: ``fluid_forces`` and DBC's ``bound_forces``, specialised on the Choices
 * :mod:`.integrators`  Verlet and symplectic updates fused with the exclusion checks; Tait pressure; dt maxima
 * :mod:`.mdbc`         the mDBC ghost-node density
-* :mod:`.sps`, :mod:`.motion`  the SPS stress update; the rigid translation of moving boundaries
+* :mod:`.sps`, :mod:`.motion`, :mod:`.damping`  the SPS stress update; the rigid translation of moving
+  boundaries; the damping zones
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from solver.config import Choices
 from . import integrators as integ
 from . import neighbours
 from .interaction import build_interaction
+from .damping import apply_damping
 from .motion import rigid_translation
 from .sps import compute_sps_tau
 
@@ -60,6 +62,7 @@ class CpuBackend(Backend):
     symplectic_bound = staticmethod(integ.symplectic_bound)
     sps_tau = staticmethod(compute_sps_tau)
     rigid_translation = staticmethod(rigid_translation)
+    damping = staticmethod(apply_damping)
 
     def step_maxima(self, ace, vel, viscdt, fstart, vstart, end):
         return integ.step_maxima(ace, vel, viscdt, fstart, vstart, end, self.nchunk)
