@@ -37,6 +37,7 @@ from solver.waves import theory
 from solver.waves.awas import AWASController
 from solver.waves.motion import MotionChain, MotionError, Segment
 from solver.waves.piston import PistonMotion
+from solver.waves.solitary import MCCOWAN, THEORIES, SolitaryMotion, solitary_warnings
 
 from sphcli.errors import CaseError, NotSupportedError
 from sphcli.casedef.xmlutil import Ctx, children
@@ -46,7 +47,10 @@ PISTON_KEYS = ("mkbound", "start", "duration", "depth", "pistondir", "waveorder"
                "gainstroke", "phase", "ramp", "savemotion", "awas_zsurf")
 AWAS_KEYS = ("startawas", "swl", "elevation", "gaugex", "gaugey", "gaugezmin", "gaugezmax", "gaugedp",
              "coefmasslimit", "savedata", "limitace", "correction")
-PADDLE_NOT_SUPPORTED = ("flap", "piston_spectrum", "flap_spectrum", "piston_solitary", "focused")
+PADDLE_NOT_SUPPORTED = ("flap", "piston_spectrum", "flap_spectrum", "piston_focused", "focused")
+SOLITARY_KEYS = ("mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves", "pistondir",
+                 "savemotion")
+G_DEFAULT = theory.G        # (SolitaryConfig has a field called theory)
 MOTION_TYPES = ("mvnull", "wait", "mvrect", "mvrectace", "mvrectsinu", "mvfile")
 MOTION_NOT_SUPPORTED = ("mvrot", "mvrotace", "mvrotsinu", "mvcirsinu", "mvpendulum", "mvrectfile", "mvrotfile",
                         "mvpredef", "mvfiledeg", "mvnullrot")
@@ -139,6 +143,51 @@ class PistonConfig:
                               elevation=a.elevation, limitace=a.limitace, coefstroke=a.coefstroke,
                               coefperiod=a.coefperiod, powerfunc=a.powerfunc, g=self.gravity,
                               record=record or a.savedata > 0)
+
+
+@dataclass
+class SolitaryConfig:
+    """``<piston_solitary>``: one or several solitary waves from a piston (:mod:`solver.waves.solitary`).
+    DualSPHysics's defaults: theory 2 (Boussinesq), start 0, durationcoef 1, waves 1, pistondir (1,0,0); for wave
+    i > 1 waveheight<i> defaults to the previous wave's height and startcoef<i> to 1."""
+    mkbound: int
+    depth: float
+    heights: tuple                          #: one per wave
+    theory: int = 2
+    start: float = 0.0
+    durationcoef: float = 1.0
+    startcoefs: tuple = ()                  #: startcoef2.. (one per wave after the first)
+    pistondir: tuple = (1.0, 0.0, 0.0)
+    savemotion: dict | None = None
+    gravity: float = G_DEFAULT
+    file: str | None = None
+    line: int | None = None
+    awas = None                             #: no absorption for solitary waves
+
+    @property
+    def waveheight(self) -> float:
+        """The smallest wave of the series (what the H/dp resolution check must look at)."""
+        return min(self.heights)
+
+    def motion(self) -> SolitaryMotion:
+        return SolitaryMotion(self.heights, self.depth, theory=self.theory, start=self.start,
+                              durationcoef=self.durationcoef, startcoefs=self.startcoefs, direction=self.pistondir,
+                              g=self.gravity)
+
+    def describe(self) -> str:
+        m = self.motion()
+        lines = [f"Wave paddle mkbound {self.mkbound}: solitary piston, {len(m.waves)} wave(s), theory {self.theory} "
+                 f"{THEORIES[self.theory]}, depth = {self.depth:g} m, direction "
+                 f"({', '.join(f'{c:g}' for c in self.pistondir)})"]
+        for i, w in enumerate(m.waves, 1):
+            lines.append(f"  wave {i}: H = {w.H:g} m (H/h = {w.H / self.depth:.3g}, McCowan limit {MCCOWAN}), "
+                         f"k = {w.k:.5g} 1/m, c = {w.c:.5g} m/s, stroke {w.stroke:.5g} m, motion {w.start:.4g} .. "
+                         f"{w.t_end:.4g} s (duration {w.duration:.4g} s), crest leaves the paddle at "
+                         f"{w.t_crest:.4g} s")
+            for text in solitary_warnings(w.H, self.depth, self.theory):
+                lines.append(f"  WARNING: wave {i}: {text}")
+        lines.append(f"  total stroke {m.max_excursion():.5g} m, peak paddle velocity {m.peak_velocity():.4g} m/s")
+        return "\n".join(lines)
 
 
 @dataclass
@@ -280,6 +329,73 @@ def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> 
     return cfg
 
 
+def parse_piston_solitary(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> SolitaryConfig:
+    """One ``<piston_solitary>`` -> :class:`SolitaryConfig` (every wave below McCowan's breaking limit)."""
+    ctx = ctx or Ctx()
+    known = set(SOLITARY_KEYS) | {f"{k}{i}" for k in ("waveheight", "startcoef") for i in range(2, 11)}
+    for c in children(elem):
+        if c.tag not in known:
+            raise ctx.error(c, f"unknown element <{c.tag}> in <piston_solitary>; expected one of "
+                               f"{', '.join(SOLITARY_KEYS)}, waveheight2.., startcoef2..")
+    mkbound, e_mk = ctx.setting(elem, "mkbound", required=True, kind=int)
+    if mkbound < 0:
+        raise ctx.error(e_mk, "mkbound must not be negative")
+    depth, e_depth = ctx.setting(elem, "depth", required=True)
+    H, e_H = ctx.setting(elem, "waveheight", required=True)
+    th, e_th = ctx.setting(elem, "theory", default=2, kind=int)
+    start, e_start = ctx.setting(elem, "start", default=0.0)
+    dcoef, e_dc = ctx.setting(elem, "durationcoef", default=1.0)
+    nw, e_nw = ctx.setting(elem, "waves", default=1, kind=int)
+    if th not in THEORIES:
+        raise ctx.error(e_th, f"theory must be 1 (Rayleigh), 2 (Boussinesq) or 3 (KdV), not {th}")
+    for v, e, name in ((depth, e_depth, "depth"), (H, e_H, "waveheight"), (dcoef, e_dc, "durationcoef")):
+        if not v > 0:
+            raise ctx.error(e, f"{name} must be positive, got {v:g}")
+    if start < 0:
+        raise ctx.error(e_start, f"start must not be negative, got {start:g}")
+    if not 1 <= nw <= 10:
+        raise ctx.error(e_nw, f"waves must be 1 to 10, not {nw}")
+    for i in range(nw + 1, 11):
+        for k in ("waveheight", "startcoef"):
+            extra = children(elem, f"{k}{i}")
+            if extra:
+                raise ctx.error(extra[0], f"<{k}{i}> is for wave {i}, but <waves> is {nw}: raise <waves> or "
+                                          f"remove it")
+    heights, coefs = [H], []
+    for i in range(2, nw + 1):
+        hi, e_hi = ctx.setting(elem, f"waveheight{i}", default=heights[-1])
+        ci, e_ci = ctx.setting(elem, f"startcoef{i}", default=1.0)
+        if not hi > 0:
+            raise ctx.error(e_hi, f"waveheight{i} must be positive, got {hi:g}")
+        if ci < 0:
+            raise ctx.error(e_ci, f"startcoef{i} must not be negative, got {ci:g}")
+        heights.append(hi)
+        coefs.append(ci)
+    for i, hi in enumerate(heights, 1):
+        if hi / depth > MCCOWAN:
+            el = e_H if i == 1 else children(elem, f"waveheight{i}")[0] if children(elem, f"waveheight{i}") else e_H
+            raise ctx.error(el, f"wave {i}: H = {hi:g} m cannot be generated in {depth:g} m of water: H/h = "
+                                f"{hi / depth:.3g} is above McCowan's breaking limit {MCCOWAN}")
+    pdir = (1.0, 0.0, 0.0)
+    pd = children(elem, "pistondir")
+    if pd:
+        pdir = ctx.point(pd[0])
+        n = float(np.linalg.norm(pdir))
+        if not n > 0:
+            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
+        pdir = tuple(float(c) / n for c in pdir)
+    if not gravity > 0:
+        raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
+    savemotion = None
+    sm = children(elem, "savemotion")
+    if sm:
+        savemotion = {k2: ctx.number(sm[0], k2, v) for k2, v in sm[0].attrib.items()
+                      if k2 not in ("comment", "units_comment", "cmt") and not k2.startswith("_")}
+    return SolitaryConfig(mkbound=mkbound, depth=depth, heights=tuple(heights), theory=th, start=start,
+                          durationcoef=dcoef, startcoefs=tuple(coefs), pistondir=pdir, savemotion=savemotion,
+                          gravity=float(gravity), file=ctx.file, line=elem.sourceline)
+
+
 def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> WavePaddles:
     """``<wavepaddles>`` -> :class:`WavePaddles`. ``elem`` may be <wavepaddles>, <special> or <execution>
     (None -> no paddles). Unsupported generators (flap, spectra, solitary) raise NotSupportedError."""
@@ -306,10 +422,11 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
             seen[p.mkbound] = c.sourceline
             out.pistons.append(p)
         elif c.tag in PADDLE_NOT_SUPPORTED:
-            raise ctx.error(c, f"<{c.tag}> wave generation is not supported yet (only regular <piston>)",
-                          NotSupportedError)
+            raise ctx.error(c, f"<{c.tag}> wave generation is not supported yet (sphcli generates "
+                               f"{' and '.join(f'<{g}>' for g in GENERATORS)})", NotSupportedError)
         else:
-            raise ctx.error(c, f"unknown wave paddle <{c.tag}>; expected <piston>")
+            raise ctx.error(c, f"unknown wave paddle <{c.tag}>; expected one of "
+                               f"{', '.join(f'<{g}>' for g in GENERATORS)}")
     return out
 
 
@@ -318,7 +435,7 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
 #: object with ``displacement(t)``, ``velocity(t)`` (scalars along ``direction``, a unit 3-vector) and
 #: ``max_excursion()``, which is all the run's motion coupling (:mod:`sphcli.run.motion`) uses. Registering a tag
 #: here is what makes it supported; the tags in PADDLE_NOT_SUPPORTED are refused by name.
-GENERATORS = {"piston": parse_piston}
+GENERATORS = {"piston": parse_piston, "piston_solitary": parse_piston_solitary}
 
 
 def check_paddles_move(paddles: WavePaddles, motion: "MotionDef") -> None:
@@ -332,8 +449,10 @@ def check_paddles_move(paddles: WavePaddles, motion: "MotionDef") -> None:
                             f"to <motion>", file=p.file, line=p.line, element="piston")
 
 
-def describe(p: PistonConfig) -> str:
-    """Human-readable summary of the wave a piston makes (for gencase / run start)."""
+def describe(p) -> str:
+    """Human-readable summary of the wave a paddle makes (for gencase / run start)."""
+    if not isinstance(p, PistonConfig):
+        return p.describe()
     f = p.facts()
     m = p.motion()
     lines = [f"Wave paddle mkbound {p.mkbound}: regular piston, order {p.waveorder}",

@@ -333,7 +333,9 @@ def check_motion(case, init, h=None, log=None, record_awas=False):
         reach = pm.max_excursion()
         if p.awas is not None:
             reach *= 2.0 if not p.awas.coefstroke else max(2.0, p.awas.coefstroke)
-        for sign in (1.0, -1.0):
+        # a paddle that only moves forward (solitary waves) tells its range; an oscillating one reaches both ways
+        signs = (1.0,) if getattr(pm, "forward_only", False) else (1.0, -1.0)
+        for sign in signs:
             moved = ppos + sign * reach * pm.direction
             if np.any(moved < lo - 1e-9) or np.any(moved > hi + 1e-9):
                 raise CaseError(f"wave paddle mkbound {p.mkbound}: its excursion of {reach:.4g} m along "

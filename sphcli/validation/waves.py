@@ -15,6 +15,9 @@
 * :func:`awas_check` (benchmarks/bench_waves.py): a flume closed by a vertical wall; generation, then the paddle
   stops (duration); with and without AWAS: node/antinode positions, the antinode height at the wall per period,
   and the wave energy left after generation stops (variance of eta over all gauges), AWAS / no AWAS.
+* :func:`damping_check`: the same wall with a damping zone (<dampingzone>) in front of it: the reflection
+  coefficient with and without the zone.
+* :func:`solitary_check`: a <piston_solitary> wave: crest heights, celerity and trailing tail against its theory.
 """
 from __future__ import annotations
 
@@ -36,6 +39,7 @@ from sphcli.validation.cases import prepare
 TEMPLATE = "piston_flume"
 DEPTH = 0.5          # template still-water depth [m]
 FLUME = 8.0          # template flume length (end wall) [m]
+G = theory.G
 
 
 def _set(parent, tag, **attrs):
@@ -47,13 +51,35 @@ def _set(parent, tag, **attrs):
     return el
 
 
+def _set_gauges(root, xs):
+    """The template's free-surface gauges replaced by vertical lines at xs (z 0.2 .. h + 0.3 m, every dp/4)."""
+    g = root.find("execution/special/gauges")
+    for s in g.findall("swl"):
+        g.remove(s)
+    for x in xs:
+        s = etree.SubElement(g, "swl", name=f"x{x:.2f}")
+        _set(s, "point0", x=f"{x:.4f}", y=0, z=0.2)
+        _set(s, "point2", x=f"{x:.4f}", y=0, z=DEPTH + 0.3)
+        _set(s, "pointdp", coefdp=0.25)
+
+
 def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauges=None, awas=False,
-              duration=0.0, ramp=1.0, threads=None, tag=None, reuse=True, log=lambda *a: None):
+              duration=0.0, ramp=1.0, threads=None, tag=None, reuse=True, damping=None, log=lambda *a: None):
     """Prepare and run the piston flume; returns (outdir, wall seconds, summary). With ``reuse`` a finished run of
-    the same tag (its Run.done marker) is not run again."""
+    the same tag (its Run.done marker) is not run again. ``damping``: None, or (xmin, xmax, overlimit, redumax) of
+    a <dampingzone> along x."""
     flume = FLUME if flume is None else float(flume)
 
     def edit(root):
+        if damping is not None:
+            x0, x1, over, redu = damping
+            special = root.find("execution/special")
+            zone = etree.SubElement(etree.Element("damping"), "dampingzone")
+            special.insert(0, zone.getparent())
+            _set(zone, "limitmin", x=x0, y=0, z=0)
+            _set(zone, "limitmax", x=x1, y=0, z=0)
+            _set(zone, "overlimit", value=over)
+            _set(zone, "redumax", value=redu)
         wp = root.find("execution/special/wavepaddles/piston")
         _set(wp, "waveheight", value=H)
         _set(wp, "waveperiod", value=T)
@@ -80,14 +106,7 @@ def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauge
             fb.find("size").set("x", repr(flume))
             root.find("casedef/geometry/definition/pointmax").set("x", repr(flume + 0.5))
         if gauges is not None:
-            g = root.find("execution/special/gauges")
-            for s in g.findall("swl"):
-                g.remove(s)
-            for x in gauges:
-                s = etree.SubElement(g, "swl", name=f"x{x:.2f}")
-                _set(s, "point0", x=f"{x:.4f}", y=0, z=0.2)
-                _set(s, "point2", x=f"{x:.4f}", y=0, z=DEPTH + 0.3)
-                _set(s, "pointdp", coefdp=0.25)
+            _set_gauges(root, gauges)
 
     tag = tag or f"piston_dp{dp:g}_H{H:g}_T{T:g}_o{order}{'_awas' if awas else ''}_t{tmax:g}"
     done = Path(workdir) / tag / "Run.done"
@@ -292,6 +311,126 @@ def awas_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, pe
     return res, ratio
 
 
+def damping_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, flume=7.5, zone_length=None,
+                  redumax=10.0, periods=None, out=print, parallel=False):
+    """A regular wave into a flume closed by a vertical wall, with and without a damping zone in front of the wall
+    (DualSPHysics's <dampingzone>: from ``flume - zone_length`` to the wall, overlimit 1 m, redumax).
+
+    The reflection coefficient |a_r/a_i| comes from the incident + reflected fit of the first harmonic
+    (:func:`standing_pattern`) at the gauges between the paddle and the zone, over the last 4 periods of a run
+    long enough for the wave reflected at the wall to have come back to the paddle: tmax = ramp + 2 flume / cg +
+    6 T by default. The zone is one wave length long by default (DualSPHysics's example CasePistonDamping_REG
+    uses about 0.9 L). Pass: reflection with the zone below 0.05 (issue 13), about 1 without it."""
+    f = theory.wave_facts(H, T, DEPTH)
+    zone_length = f.L if zone_length is None else float(zone_length)
+    x0 = round(flume - zone_length, 3)
+    round_trip = 2 * flume / f.cg
+    tmax = T + round_trip + 6 * T if periods is None else T + periods * T
+    xs = list(np.round(np.arange(0.5, x0 - 0.249, 0.25), 3))
+    out(f"damping check: h = {DEPTH} m, H = {H} m, T = {T} s, L = {f.L:.4f} m, flume {flume} m closed by a wall; "
+        f"zone x {x0:g} .. {flume:g} m (+1 m overlimit), redumax {redumax:g}; dp {dp:g}; {len(xs)} gauges "
+        f"{xs[0]:g} .. {xs[-1]:g} m; tmax {tmax:.1f} s (round trip 2 flume/cg = {round_trip:.2f} s)")
+    runs = run_flumes([dict(dp=dp, workdir=workdir, H=H, T=T, tmax=tmax, flume=flume, gauges=xs, threads=threads,
+                            damping=(x0, flume, 1.0, redumax) if on else None,
+                            tag=f"damping_dp{dp:g}_T{T:g}_f{flume:g}_z{zone_length:.3g}_r{redumax:g}_"
+                                f"t{tmax:.1f}_{'on' if on else 'off'}")
+                       for on in (False, True)], parallel)
+    res = {}
+    for on, (od, wall, s) in zip((False, True), runs):
+        g = read_gauges(od)
+        pat = standing_pattern(g, T, DEPTH, flume, tmax - 4 * T, tmax)
+        res[on] = dict(damping=on, dp=dp, np=s["np"], wall=wall, reflection=pat["reflection"],
+                       H_incident=float(pat["antinode_fit"] / (1 + pat["reflection"])), x=pat["x"],
+                       H_amp=pat["H_amp"], zone=(x0, flume), H=H, L=f.L)
+        r = res[on]
+        out(f"damping {'on ' if on else 'off'}: reflection |a_r/a_i| = {r['reflection']:.3f}, incident H "
+            f"{r['H_incident']:.4f} m, {s['np']} particles, wall {wall:.0f} s")
+    ok = res[True]["reflection"] < 0.05
+    out(f"reflection with the zone {res[True]['reflection']:.3f} (pass < 0.05: {'yes' if ok else 'NO'}), without "
+        f"{res[False]['reflection']:.3f}")
+    return res, res[True]["reflection"]
+
+
+SOLITARY_PADDLE = """<piston_solitary>
+                    <mkbound value="1" /> <theory value="{theory}" /> <start value="0" /> <depth value="{depth}" />
+                    <waveheight value="{H}" /> <durationcoef value="1" /> <pistondir x="1" y="0" z="0" />
+                </piston_solitary>"""
+
+
+def run_solitary(dp, workdir, *, H=0.1, theory=2, tmax=8.0, gauges=(1.5, 2.0, 3.0, 4.0, 5.0, 6.0), threads=None,
+                 reuse=True, log=lambda *a: None):
+    """The piston flume template with its <piston> replaced by a <piston_solitary> (h = 0.5 m, 8 m to the wall);
+    returns (outdir, wall seconds, summary)."""
+    def edit(root):
+        wp = root.find("execution/special/wavepaddles")
+        for c in list(wp):
+            wp.remove(c)
+        wp.append(etree.fromstring(SOLITARY_PADDLE.format(theory=theory, depth=DEPTH, H=H)))
+        _set_gauges(root, gauges)
+
+    tag = f"solitary_dp{dp:g}_H{H:g}_th{theory}_t{tmax:g}"
+    done = Path(workdir) / tag / "Run.done"
+    if reuse and done.exists():
+        wall, npart = done.read_text().split()
+        return Path(workdir) / tag, float(wall), {"np": int(npart), "reused": True}
+    out = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 0.5},
+                  xml_edit=edit)
+    t0 = time.perf_counter()
+    summary = Run(out, threads=threads, progress=False, log=log).run()
+    wall = time.perf_counter() - t0
+    (out / "Run.done").write_text(f"{wall:.3f} {summary['np']}\n")
+    return out, wall, summary
+
+
+def analyse_solitary(g, motion, flume=FLUME):
+    """Per gauge: crest height and time, and the largest |eta| of the tail (from 3.8/(k c) after the crest, the
+    wave's 0.2 % point, until the wall's reflection can arrive); celerity from a line through the crest times."""
+    w = motion.waves[0]
+    half = 3.8 / (w.k * w.c)
+    rows = []
+    for x, (t, eta) in g.items():
+        tc_theory = w.crest_time(x)
+        back = w.crest_time(2 * flume - x) - half          # the reflected wave's front reaches x
+        near = (t > tc_theory - half) & (t < min(tc_theory + half, back))
+        if near.sum() < 3:
+            continue
+        i = np.nonzero(near)[0][np.argmax(eta[near])]
+        # crest time to a fraction of the sampling step: a parabola through the three samples at the maximum
+        tc = t[i]
+        if 0 < i < len(t) - 1:
+            a, b, c = eta[i - 1], eta[i], eta[i + 1]
+            den = a - 2 * b + c
+            if den < 0:
+                tc = t[i] + 0.5 * (a - c) / den * (t[i + 1] - t[i])
+        tail = (t > tc + half) & (t < back)
+        rows.append({"x": x, "H": float(eta[i]), "t_crest": float(tc), "t_crest_theory": tc_theory,
+                     "tail": float(np.abs(eta[tail]).max()) if tail.sum() else math.nan})
+    xs = np.array([r["x"] for r in rows])
+    tcs = np.array([r["t_crest"] for r in rows])
+    c_fit = float(1.0 / np.polyfit(xs, tcs, 1)[0]) if len(rows) > 1 else math.nan
+    return rows, c_fit
+
+
+def solitary_check(dp=0.02, workdir="validate_waves", threads=None, H=0.1, theory=2, out=print):
+    """A solitary wave (H/h = 0.2 by default) from the piston, against its theory: crest height at the gauges
+    within 5 % of H, celerity within 3 % of sqrt(g (h + H)), trailing tail below 10 % of H (issue 13)."""
+    from solver.waves.solitary import SolitaryMotion
+    motion = SolitaryMotion([H], DEPTH, theory=theory)
+    c_theory = math.sqrt(G * (DEPTH + H))
+    od, wall, s = run_solitary(dp, workdir, H=H, theory=theory, threads=threads)
+    rows, c_fit = analyse_solitary(read_gauges(od), motion)
+    for r in rows:
+        out(f"x = {r['x']:g} m: crest {r['H']:.4f} m ({100 * (r['H'] / H - 1):+.1f} %), at {r['t_crest']:.3f} s "
+            f"(theory {r['t_crest_theory']:.3f} s), tail max |eta| {r['tail'] / H:.3f} H")
+    res = {"dp": dp, "np": s["np"], "wall": wall, "H": H, "theory": theory, "c": c_fit, "c_theory": c_theory,
+           "c_err": c_fit / c_theory - 1, "H_err_max": max(abs(r["H"] / H - 1) for r in rows),
+           "tail_max": max(r["tail"] for r in rows if np.isfinite(r["tail"])) / H, "rows": rows}
+    out(f"solitary H/h = {H / DEPTH:g} (theory {theory}), dp {dp:g}, {s['np']} particles, wall {wall:.0f} s: "
+        f"celerity {c_fit:.4f} m/s vs sqrt(g(h+H)) {c_theory:.4f} ({100 * res['c_err']:+.2f} %), worst crest "
+        f"error {100 * res['H_err_max']:.1f} %, tail {res['tail_max']:.3f} H")
+    return res
+
+
 # ------------------------------------------------------------------------------------------------- reports
 def plot_hl(rows, png):
     """|H error| and |L error| against wall time, one point per dp."""
@@ -320,6 +459,22 @@ def plot_harmonic(res, png):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("|second harmonic| [mm]")
     ax.set_title("free second harmonic: Biesel (order 1) vs Madsen (order 2)")
+    ax.legend(fontsize=8)
+    save_png(fig, png)
+
+
+def plot_damping(res, png):
+    """Local wave height 2|A1(x)| at the gauges, with and without the damping zone (a standing wave's
+    nodes and antinodes without it; a flat envelope with it)."""
+    _, (fig, ax) = plt_figure(figsize=(6.5, 4))
+    for on, r in sorted(res.items()):
+        ax.plot(r["x"], r["H_amp"] / r["H"], "o-" if on else "s--", ms=3,
+                label=f"{'damping zone' if on else 'bare wall'}: R = {r['reflection']:.3f}")
+    x0, x1 = res[True]["zone"]
+    ax.axvspan(x0, x1, color="0.9", label="damping zone")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("local wave height / H")
+    ax.set_title(f"regular wave into a wall, dp {res[True]['dp']:g}")
     ax.legend(fontsize=8)
     save_png(fig, png)
 
