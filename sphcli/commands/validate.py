@@ -120,9 +120,10 @@ def stiff_cmd(dp, outdir, threads):
 @click.option("--dp", "dps", multiple=True, type=float, help="particle spacings (default 0.02 0.01)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "all"]), default="hl",
+@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "solitary", "all"]), default="hl",
               show_default=True, help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; "
-                                      "awas: wall + AWAS; damping: wall + damping zone, reflection")
+                                      "awas: wall + AWAS; damping: wall + damping zone, reflection; solitary: "
+                                      "piston_solitary height, celerity, tail")
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
@@ -152,5 +153,11 @@ def waves_cmd(dps, outdir, threads, check):
         res, refl = waves.damping_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
         report("damping", [r for _, r in sorted(res.items())],
                ["damping", "dp", "np", "wall", "reflection", "H_incident"], waves.plot_damping, res)
+    if check in ("solitary", "all"):
+        res = waves.solitary_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
+        report("solitary", [dict(r, dp=res["dp"], np=res["np"], wall=res["wall"], c=res["c"], c_theory=res["c_theory"],
+                                 H_target=res["H"]) for r in res["rows"]],
+               ["dp", "np", "wall", "x", "H", "H_target", "t_crest", "t_crest_theory", "tail", "c", "c_theory"],
+               waves.plot_solitary, res)
 
 COMMANDS = [validate_cmd]

@@ -384,13 +384,16 @@ def run_solitary(dp, workdir, *, H=0.1, theory=2, tmax=8.0, gauges=(1.5, 2.0, 3.
 
 def analyse_solitary(g, motion, flume=FLUME):
     """Per gauge: crest height and time, and the largest |eta| of the tail (from 3.8/(k c) after the crest, the
-    wave's 0.2 % point, until the wall's reflection can arrive); celerity from a line through the crest times."""
+    wave's 0.2 % point, until the wall's reflection can arrive); celerity from a line through the crest times.
+    Gauges so near the wall that the reflection's front arrives before the incident crest are left out."""
     w = motion.waves[0]
     half = 3.8 / (w.k * w.c)
     rows = []
     for x, (t, eta) in g.items():
         tc_theory = w.crest_time(x)
         back = w.crest_time(2 * flume - x) - half          # the reflected wave's front reaches x
+        if back <= tc_theory:
+            continue                                      # too near the wall: the crest meets its own reflection
         near = (t > tc_theory - half) & (t < min(tc_theory + half, back))
         if near.sum() < 3:
             continue
@@ -475,6 +478,22 @@ def plot_damping(res, png):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("local wave height / H")
     ax.set_title(f"regular wave into a wall, dp {res[True]['dp']:g}")
+    ax.legend(fontsize=8)
+    save_png(fig, png)
+
+
+def plot_solitary(res, png):
+    """Crest height / H and the tail's largest |eta| / H per gauge; the celerity in the title."""
+    _, (fig, ax) = plt_figure(figsize=(6, 4))
+    xs = [r["x"] for r in res["rows"]]
+    ax.plot(xs, [r["H"] / res["H"] for r in res["rows"]], "o-", label="crest height / H")
+    ax.plot(xs, [r["tail"] / res["H"] for r in res["rows"]], "s--", label="tail max |eta| / H")
+    for y, style in ((1.05, ":"), (0.95, ":"), (0.10, "-.")):
+        ax.axhline(y, color="0.5", ls=style, lw=0.8)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("/ H")
+    ax.set_title(f"solitary H/h = {res['H'] / DEPTH:g}, dp {res['dp']:g}: c = {res['c']:.3f} m/s "
+                 f"({100 * res['c_err']:+.1f} % vs sqrt(g(h+H)))", fontsize=9)
     ax.legend(fontsize=8)
     save_png(fig, png)
 
