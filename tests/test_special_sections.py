@@ -59,14 +59,20 @@ def test_commented_out_section_is_fine(tmp_path):
     assert load_case_def(src).wavepaddles is not None
 
 
-def test_mkorient_in_mkconfig_is_refused_by_name(tmp_path):
-    # GenCase's <mkorientfluid> under <mkconfig> was accepted and never read
+def _with_mkorient(tmp_path, orient):
     old = '<mkconfig boundcount="240" fluidcount="9" />'
     text = PISTON_CASE.read_text()
     assert old in text
     src = tmp_path / "Orient_Def.xml"
     src.write_text(text.replace(old, '<mkconfig boundcount="240" fluidcount="9">'
-                                     '<mkorientfluid mk="0" orient="Xyz" /></mkconfig>'))
+                                     f'<mkorientfluid mk="0" orient="{orient}" /></mkconfig>'))
+    return src
+
+
+def test_mkorient_other_than_identity_is_refused_by_name(tmp_path):
+    # GenCase's <mkorientfluid> under <mkconfig> was once accepted and never read; "Xyz" (the identity, what
+    # DualSPHysics's 09_WavesPiston writes) is what sphcli generates, any other orientation is refused
     with pytest.raises(NotSupportedError) as e:
-        load_case_def(src)
-    assert "<mkorientfluid>" in str(e.value) and "not supported" in str(e.value)
+        load_case_def(_with_mkorient(tmp_path, "Yxz"))
+    assert "<mkorientfluid orient=\"Yxz\">" in str(e.value) and "not supported" in str(e.value)
+    assert load_case_def(_with_mkorient(tmp_path, "Xyz")).mkconfig.fluidcount == 9

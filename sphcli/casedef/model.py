@@ -127,10 +127,18 @@ def _mkconfig(casedef, ctx: Ctx) -> MkConfig:
     e = ctx.child(casedef, "mkconfig")
     if e is None:
         return MkConfig()
-    for c in children(e):       # GenCase's <mkorientfluid>/<mkorientbound>: refused by name, never skipped
+    for c in children(e):       # GenCase's <mkorientfluid>/<mkorientbound>: never skipped silently
         if c.tag in ("mkorientfluid", "mkorientbound"):
-            raise ctx.error(c, f"<{c.tag}> (GenCase's particle orientation per mk) is not supported yet: remove it "
-                               "to generate the case without it", NotSupportedError)
+            # orient="Xyz" is the identity orientation (the mk's axes are the case's), which is what sphcli
+            # generates: accepted (DualSPHysics's 09_WavesPiston writes it); any other orientation is refused
+            unknown = sorted(set(c.attrib) - {"mk", "orient", "comment", "units_comment", "cmt"})
+            if unknown:
+                raise ctx.error(c, f"unknown attribute {unknown[0]!r} of <{c.tag}> (it takes mk and orient)")
+            if c.get("orient", "Xyz").strip() != "Xyz":
+                raise ctx.error(c, f"<{c.tag} orient=\"{c.get('orient')}\"> (GenCase's particle orientation per mk) "
+                                   "is not supported yet: only orient=\"Xyz\" (the case's own axes)",
+                                NotSupportedError)
+            continue
         raise ctx.error(c, f"unknown element <{c.tag}> in <mkconfig>"
                            f"{nearest(c.tag, ('mkorientfluid', 'mkorientbound'))}")
     mc = MkConfig(ctx.int_attr(e, "boundcount", 240), ctx.int_attr(e, "fluidcount", 9))
