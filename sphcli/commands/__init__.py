@@ -20,6 +20,7 @@ COMMAND_MODULES = {
     "analyse": "sphcli.commands.analyse",
     "validate": "sphcli.commands.validate",
     "bench": "sphcli.commands.bench",
+    "sweep": "sphcli.commands.sweep",
 }
 
 
