@@ -108,6 +108,11 @@ class Backend:
         (:mod:`solver.features.motion`)."""
         raise NotImplementedError
 
+    def rigid_motion(self, pos, vel, pos0, obj, disp, objvel, rot, centre, omega, nbound):
+        """Moving boundaries that rotate: pos = c + R (pos0 - c) + disp, vel = objvel + omega x (pos - c - disp)
+        per object (R (nobj, 3, 3), c and omega (nobj, 3)) (:mod:`solver.features.motion`)."""
+        raise NotImplementedError
+
     def damping(self, pos, vel, start, end, dt, zones):
         """Damping zones: scale the velocities of the fluid [start, end) by each zone's factors (rows of ``zones``,
         :data:`solver.features.damping.ZONE_COLUMNS`; :mod:`solver.features.damping`)."""

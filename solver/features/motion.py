@@ -1,4 +1,4 @@
-"""Moving boundaries: rigid translations of boundary objects prescribed by a motion provider (``<motion>`` chains,
+"""Moving boundaries: rigid motions of boundary objects prescribed by a motion provider (``<motion>`` chains,
 wave paddles, AWAS in sphcli's :class:`sphcli.run.motion.MotionDriver`).
 
 Each moving boundary particle i belongs to object k_i (``moving_obj`` input, -1 for fixed boundary and fluid) and is
@@ -6,7 +6,9 @@ placed, before each interaction at time t, at
 
     x_i(t) = x_i(0) + D_k(t),   v_i(t) = V_k(t),
 
-with (D, V) the provider's displacement and velocity of each object; then the boundary block is re-sorted. The
+with (D, V) the provider's displacement and velocity of each object; a provider whose objects rotate (flap paddles)
+also gives, through ``rotation(t)``, a rotation R_k about a centre c_k and the angular velocity w_k:
+x_i = c_k + R_k (x_i(0) - c_k) + D_k, v_i = V_k + w_k x (x_i - c_k - D_k). Then the boundary block is re-sorted. The
 velocity is prescribed (DBC and mDBC SlipMode 1 take it as the wall velocity), the density is the boundary model's.
 A moving particle that leaves the domain stops the run. Arrays (boundary block, matched by id on a resume):
 ``bound_obj`` (object index) and ``bound_pos0`` (initial position). A scene without moving particles has none.
@@ -46,6 +48,11 @@ class MotionProvider(Protocol):
 
     def motion(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(displacement (nobj, 3), velocity (nobj, 3)) of the objects at t; no side effects."""
+
+    def rotation(self, t: float):
+        """Optional (a provider without rotating objects need not have it, or returns None): (R (nobj, 3, 3),
+        centre (nobj, 3), angular velocity (nobj, 3)) at t, applied about the centre before the displacement; no
+        side effects."""
 
     def restart_state(self) -> dict:
         """Scalars to keep across a resume (HDF5 attributes)."""
@@ -118,7 +125,15 @@ class MovingBoundaries(Feature):
         disp = np.asarray(disp, dtype=np.float64).reshape(self.nobj, 3)
         vel = np.asarray(vel, dtype=np.float64).reshape(self.nobj, 3)
         a, nb_ = sim.arrays, sim.nbound
-        sim.backend.rigid_translation(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel, nb_)
+        rotation = getattr(self.provider, "rotation", None)
+        rot = rotation(t) if rotation is not None else None
+        if rot is None:               # translations only: the simpler kernel
+            sim.backend.rigid_translation(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel, nb_)
+        else:
+            R, centre, omega = (np.ascontiguousarray(x, dtype=np.float64) for x in rot)
+            sim.backend.rigid_motion(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel,
+                                     R.reshape(self.nobj, 3, 3), centre.reshape(self.nobj, 3),
+                                     omega.reshape(self.nobj, 3), nb_)
         sim.backend.cells(sim.pos, 0, nb_, sim.g, sim.cell)
         out = sim.cell[:nb_] == sim.grid.ncells
         if np.any(out):

@@ -37,6 +37,8 @@ _PISTON_SETTINGS = {"mkbound", "start", "duration", "depth", "waveorder", "waveh
 _AWAS_SETTINGS = {"startawas", "swl", "elevation", "gaugey", "gaugezmin", "gaugezmax", "gaugedp", "coefmasslimit",
                   "savedata", "limitace"}
 _SEGMENT = {"id", "duration", "next"}
+_FLAP_SETTINGS = {"mkbound", "start", "duration", "depth", "variabledraft", "waveorder", "waveheight", "waveperiod",
+                  "gainstroke", "phase", "ramp"}
 _SOLITARY_SETTINGS = ({"mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves"}
                       | {f"{k}{i}" for k in ("waveheight", "startcoef") for i in range(2, 11)})
 
@@ -110,6 +112,11 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     **{f"piston_solitary/{k}": VALUE for k in _SOLITARY_SETTINGS},
     "piston_solitary/pistondir": XYZ,
     "piston_solitary/savemotion": {"time", "timedt", "xpos", "zpos"},
+    # wave paddles: flaps (sphcli.casedef.wavepaddles)
+    "wavepaddles/flap": _FLAP_SETTINGS,
+    **{f"flap/{k}": VALUE for k in _FLAP_SETTINGS},
+    "flap/flapaxis0": XYZ, "flap/flapaxis1": XYZ,
+    "flap/savemotion": {"periods", "periodsteps", "xpos", "zpos", "time", "timedt"},
     # damping zones (sphcli.casedef.damping)
     "special/damping": set(), "damping/dampingzone": set(),
     "dampingzone/limitmin": XYZ, "dampingzone/limitmax": XYZ, "dampingzone/overlimit": VALUE,

@@ -37,6 +37,7 @@ from solver.waves import theory
 from solver.waves.awas import AWASController
 from solver.waves.motion import MotionChain, MotionError, Segment
 from solver.waves.piston import PistonMotion
+from solver.waves.flap import FlapMotion
 from solver.waves.solitary import MCCOWAN, THEORIES, SolitaryMotion, solitary_warnings
 
 from sphcli.errors import CaseError, NotSupportedError
@@ -47,7 +48,9 @@ PISTON_KEYS = ("mkbound", "start", "duration", "depth", "pistondir", "waveorder"
                "gainstroke", "phase", "ramp", "savemotion", "awas_zsurf")
 AWAS_KEYS = ("startawas", "swl", "elevation", "gaugex", "gaugey", "gaugezmin", "gaugezmax", "gaugedp",
              "coefmasslimit", "savedata", "limitace", "correction")
-PADDLE_NOT_SUPPORTED = ("flap", "piston_spectrum", "flap_spectrum", "piston_focused", "focused")
+PADDLE_NOT_SUPPORTED = ("piston_spectrum", "flap_spectrum", "piston_focused", "focused")
+FLAP_KEYS = ("mkbound", "start", "duration", "depth", "variabledraft", "flapaxis0", "flapaxis1", "waveorder",
+             "waveheight", "waveperiod", "gainstroke", "phase", "ramp", "savemotion")
 SOLITARY_KEYS = ("mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves", "pistondir",
                  "savemotion")
 G_DEFAULT = theory.G        # (SolitaryConfig has a field called theory)
@@ -143,6 +146,54 @@ class PistonConfig:
                               elevation=a.elevation, limitace=a.limitace, coefstroke=a.coefstroke,
                               coefperiod=a.coefperiod, powerfunc=a.powerfunc, g=self.gravity,
                               record=record or a.savedata > 0)
+
+
+@dataclass
+class FlapConfig:
+    """``<flap>``: a regular-wave flap rotating about the hinge axis flapaxis0 -> flapaxis1 (first order,
+    :mod:`solver.waves.flap`). DualSPHysics's defaults as for the piston; variabledraft 0 (hinge on the bed)."""
+    mkbound: int
+    depth: float
+    waveheight: float
+    waveperiod: float
+    flapaxis0: tuple = (0.0, -1.0, 0.0)
+    flapaxis1: tuple = (0.0, 1.0, 0.0)
+    variabledraft: float = 0.0              #: hinge below the bed (> 0) or above it (< 0), metres
+    start: float = 0.0
+    duration: float = 0.0
+    waveorder: int = 1
+    gainstroke: float = 1.0
+    phase: float = 0.0                      #: in units of pi, as in the XML
+    ramp: float = 0.0                       #: in wave periods
+    savemotion: dict | None = None
+    gravity: float = G_DEFAULT
+    file: str | None = None
+    line: int | None = None
+    awas = None
+
+    def motion(self) -> FlapMotion:
+        return FlapMotion(self.waveheight, self.waveperiod, self.depth, self.flapaxis0, self.flapaxis1,
+                          variabledraft=self.variabledraft, order=self.waveorder, gainstroke=self.gainstroke,
+                          phase=self.phase * np.pi, ramp=self.ramp, start=self.start, duration=self.duration,
+                          g=self.gravity)
+
+    def describe(self) -> str:
+        m = self.motion()
+        f = theory.wave_facts(self.waveheight, self.waveperiod, self.depth, 1, self.gravity)
+        lines = [f"Wave paddle mkbound {self.mkbound}: regular flap, order 1, hinge axis "
+                 f"({', '.join(f'{c:g}' for c in self.flapaxis0)}) -> ({', '.join(f'{c:g}' for c in self.flapaxis1)}),"
+                 f" {m.u0:g} m above the bed (variabledraft {self.variabledraft:g})",
+                 f"  H = {f.H:g} m, T = {f.T:g} s, depth = {f.depth:g} m, L = {f.L:.6g} m, kh = {f.kh:.4g}, "
+                 f"c = {f.c:.5g} m/s, cg = {f.cg:.5g} m/s",
+                 f"  H/S = {m.m1:.5g} (flap, Dean & Dalrymple 1991), stroke at the still-water level S = "
+                 f"{m.stroke:.6g} m, gainstroke {self.gainstroke:g} -> largest angle "
+                 f"{np.degrees(m.max_angle()):.4g} deg",
+                 f"  Ursell H L^2/h^3 = {f.ursell:.4g}, Miche H_max = {f.miche_hmax:.4g} m",
+                 f"  start {self.start:g} s, duration {'to the end' if self.duration == 0 else f'{self.duration:g} s'}, "
+                 f"ramp {self.ramp:g} periods, phase {self.phase:g} pi"]
+        for w in f.warnings:
+            lines.append(f"  WARNING: {w}")
+        return "\n".join(lines)
 
 
 @dataclass
@@ -266,12 +317,12 @@ def _parse_awas(elem, ctx: Ctx, piston: PistonConfig) -> AwasZsurfConfig:
                            line=elem.sourceline)
 
 
-def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> PistonConfig:
-    """One ``<piston>`` element -> :class:`PistonConfig` (validated: the paddle must be able to make the wave)."""
-    ctx = ctx or Ctx()
+def _regular_wave(elem, ctx: Ctx, gravity: float, keys) -> dict:
+    """The settings a regular-wave paddle (<piston>, <flap>) shares, checked: the paddle must be able to make the
+    wave (Miche and depth-limited breaking)."""
     for c in children(elem):
-        if c.tag not in PISTON_KEYS:
-            raise ctx.error(c, f"unknown element <{c.tag}> in <piston>; expected one of {', '.join(PISTON_KEYS)}")
+        if c.tag not in keys:
+            raise ctx.error(c, f"unknown element <{c.tag}> in <{elem.tag}>; expected one of {', '.join(keys)}")
     mkbound, e_mk = ctx.setting(elem, "mkbound", required=True, kind=int)
     if mkbound < 0:
         raise ctx.error(e_mk, "mkbound must not be negative")
@@ -293,14 +344,6 @@ def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> 
             raise ctx.error(e, f"{name} must not be negative, got {v:g}")
     if order not in (1, 2):
         raise ctx.error(e_ord, f"waveorder must be 1 or 2, not {order}")
-    pdir = (1.0, 0.0, 0.0)
-    pd = children(elem, "pistondir")
-    if pd:
-        pdir = ctx.point(pd[0])
-        if not np.linalg.norm(pdir) > 0:
-            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
-        n = float(np.linalg.norm(pdir))
-        pdir = tuple(float(c) / n for c in pdir)
     if not gravity > 0:
         raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
     # a wave the paddle can make: it must not break at the paddle
@@ -318,15 +361,55 @@ def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> 
     if sm:
         savemotion = {k2: ctx.number(sm[0], k2, v) for k2, v in sm[0].attrib.items()
                       if k2 not in ("comment", "units_comment", "cmt") and not k2.startswith("_")}
-    cfg = PistonConfig(mkbound=mkbound, depth=depth, waveheight=H, waveperiod=T, start=start, duration=duration,
-                       pistondir=pdir, waveorder=order, gainstroke=gain, phase=phase, ramp=ramp,
-                       savemotion=savemotion, gravity=float(gravity), file=ctx.file, line=elem.sourceline)
+    return dict(mkbound=mkbound, depth=depth, waveheight=H, waveperiod=T, start=start, duration=duration,
+                waveorder=order, gainstroke=gain, phase=phase, ramp=ramp, savemotion=savemotion,
+                gravity=float(gravity), file=ctx.file, line=elem.sourceline), e_ord
+
+
+def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> PistonConfig:
+    """One ``<piston>`` element -> :class:`PistonConfig` (validated: the paddle must be able to make the wave)."""
+    ctx = ctx or Ctx()
+    common, _ = _regular_wave(elem, ctx, gravity, PISTON_KEYS)
+    pdir = (1.0, 0.0, 0.0)
+    pd = children(elem, "pistondir")
+    if pd:
+        pdir = ctx.point(pd[0])
+        if not np.linalg.norm(pdir) > 0:
+            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
+        n = float(np.linalg.norm(pdir))
+        pdir = tuple(float(c) / n for c in pdir)
+    cfg = PistonConfig(pistondir=pdir, **common)
     aw = children(elem, "awas_zsurf")
     if len(aw) > 1:
         raise ctx.error(aw[1], "<awas_zsurf> given more than once")
     if aw:
         cfg.awas = _parse_awas(aw[0], ctx, cfg)
     return cfg
+
+
+def parse_flap(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> FlapConfig:
+    """One ``<flap>`` element -> :class:`FlapConfig` (first order; AWAS on a flap is refused by name)."""
+    ctx = ctx or Ctx()
+    aw = children(elem, "awas_zsurf")
+    if aw:
+        raise ctx.error(aw[0], "<awas_zsurf> on a <flap> is not supported yet (AWAS drives pistons only)",
+                        NotSupportedError)
+    common, e_ord = _regular_wave(elem, ctx, gravity, FLAP_KEYS + ("awas_zsurf",))
+    if common["waveorder"] != 1:
+        raise ctx.error(e_ord, "waveorder 2 on a <flap> is not supported yet: second-order flap generation is not "
+                               "implemented (use waveorder 1, or a <piston> for second order)", NotSupportedError)
+    draft, e_draft = ctx.setting(elem, "variabledraft", default=0.0)
+    if not draft > -common["depth"]:
+        raise ctx.error(e_draft, f"variabledraft = {draft:g} puts the hinge above the still-water level (depth "
+                                 f"{common['depth']:g} m): it must be more than -depth")
+    a0 = ctx.point(ctx.child(elem, "flapaxis0", required=True))
+    e1 = ctx.child(elem, "flapaxis1", required=True)
+    a1 = ctx.point(e1)
+    if a0 == a1:
+        raise ctx.error(e1, "flapaxis1 equals flapaxis0: the two points give the hinge's axis")
+    if abs(a0[2] - a1[2]) > 1e-9 * (1.0 + abs(a0[2])):
+        raise ctx.error(e1, "the flap's axis must be horizontal: flapaxis0 and flapaxis1 need the same z")
+    return FlapConfig(variabledraft=draft, flapaxis0=a0, flapaxis1=a1, **common)
 
 
 def parse_piston_solitary(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> SolitaryConfig:
@@ -435,7 +518,7 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
 #: object with ``displacement(t)``, ``velocity(t)`` (scalars along ``direction``, a unit 3-vector) and
 #: ``max_excursion()``, which is all the run's motion coupling (:mod:`sphcli.run.motion`) uses. Registering a tag
 #: here is what makes it supported; the tags in PADDLE_NOT_SUPPORTED are refused by name.
-GENERATORS = {"piston": parse_piston, "piston_solitary": parse_piston_solitary}
+GENERATORS = {"piston": parse_piston, "flap": parse_flap, "piston_solitary": parse_piston_solitary}
 
 
 def check_paddles_move(paddles: WavePaddles, motion: "MotionDef") -> None:

@@ -120,10 +120,11 @@ def stiff_cmd(dp, outdir, threads):
 @click.option("--dp", "dps", multiple=True, type=float, help="particle spacings (default 0.02 0.01)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "solitary", "all"]), default="hl",
+@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "solitary", "flap", "all"]),
+              default="hl",
               show_default=True, help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; "
                                       "awas: wall + AWAS; damping: wall + damping zone, reflection; solitary: "
-                                      "piston_solitary height, celerity, tail")
+                                      "piston_solitary height, celerity, tail; flap: flap vs piston H and L")
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
@@ -153,6 +154,10 @@ def waves_cmd(dps, outdir, threads, check):
         res, refl = waves.damping_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
         report("damping", [r for _, r in sorted(res.items())],
                ["damping", "dp", "np", "wall", "reflection", "H_incident"], waves.plot_damping, res)
+    if check in ("flap", "all"):
+        rows = waves.flap_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
+        report("flap", rows, ["paddle", "dp", "H_over_dp", "np", "wall", "H", "H_err", "L", "L_theory", "L_err",
+                              "reflection", "ngauges"], waves.plot_hl, rows)
     if check in ("solitary", "all"):
         res = waves.solitary_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
         report("solitary", [dict(r, dp=res["dp"], np=res["np"], wall=res["wall"], c=res["c"], c_theory=res["c_theory"],

@@ -174,7 +174,7 @@ class MotionDriver:
             disp[k] += d
             vel[k] += v
         for k, (cfg, pm) in self.pistons.items():
-            if k in self._awas_objs:
+            if k in self._awas_objs or getattr(pm, "rotates", False):
                 continue
             disp[k] += pm.direction * float(pm.displacement(t))
             vel[k] += pm.direction * float(pm.velocity(t))
@@ -186,6 +186,22 @@ class MotionDriver:
             disp[a.obj, 0] += x
             vel[a.obj, 0] += u
         return disp.copy(), vel.copy()
+
+    def rotation(self, t: float):
+        """(R, centre, angular velocity) of the objects at t when a paddle rotates (a flap), else None: the
+        solver then moves everything by translation alone."""
+        flaps = [(k, pm) for k, (_, pm) in self.pistons.items() if getattr(pm, "rotates", False)]
+        if not flaps:
+            return None
+        from solver.waves.flap import rotation_matrix
+        R = np.tile(np.eye(3), (self.nobj, 1, 1))
+        centre = np.zeros((self.nobj, 3))
+        omega = np.zeros((self.nobj, 3))
+        for k, pm in flaps:
+            R[k] = rotation_matrix(pm.axis, pm.angle(t))
+            centre[k] = pm.centre
+            omega[k] = pm.axis * pm.angular_velocity(t)
+        return R, centre, omega
 
     @property
     def _awas_objs(self):
@@ -333,10 +349,14 @@ def check_motion(case, init, h=None, log=None, record_awas=False):
         reach = pm.max_excursion()
         if p.awas is not None:
             reach *= 2.0 if not p.awas.coefstroke else max(2.0, p.awas.coefstroke)
-        # a paddle that only moves forward (solitary waves) tells its range; an oscillating one reaches both ways
+        # a paddle that only moves forward (solitary waves) tells its range; an oscillating one reaches both ways;
+        # a flap rotates about its hinge
         signs = (1.0,) if getattr(pm, "forward_only", False) else (1.0, -1.0)
         for sign in signs:
-            moved = ppos + sign * reach * pm.direction
+            if getattr(pm, "rotates", False):
+                moved = pm.rotate(ppos, sign * pm.max_angle())
+            else:
+                moved = ppos + sign * reach * pm.direction
             if np.any(moved < lo - 1e-9) or np.any(moved > hi + 1e-9):
                 raise CaseError(f"wave paddle mkbound {p.mkbound}: its excursion of {reach:.4g} m along "
                                 f"pistondir would take it out of the simulation domain {_xyz(lo)} - {_xyz(hi)}; "

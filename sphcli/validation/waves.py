@@ -17,6 +17,7 @@
   and the wave energy left after generation stops (variance of eta over all gauges), AWAS / no AWAS.
 * :func:`damping_check`: the same wall with a damping zone (<dampingzone>) in front of it: the reflection
   coefficient with and without the zone.
+* :func:`flap_check`: a first-order <flap> against the piston at the same dp (H and L).
 * :func:`solitary_check`: a <piston_solitary> wave: crest heights, celerity and trailing tail against its theory.
 """
 from __future__ import annotations
@@ -64,10 +65,12 @@ def _set_gauges(root, xs):
 
 
 def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauges=None, awas=False,
-              duration=0.0, ramp=1.0, threads=None, tag=None, reuse=True, damping=None, log=lambda *a: None):
+              duration=0.0, ramp=1.0, threads=None, tag=None, reuse=True, damping=None, paddle="piston",
+              log=lambda *a: None):
     """Prepare and run the piston flume; returns (outdir, wall seconds, summary). With ``reuse`` a finished run of
     the same tag (its Run.done marker) is not run again. ``damping``: None, or (xmin, xmax, overlimit, redumax) of
-    a <dampingzone> along x."""
+    a <dampingzone> along x. ``paddle="flap"``: the paddle box turns about a hinge on the bed at its wet face
+    (<flap>, first order) instead of moving as a piston."""
     flume = FLUME if flume is None else float(flume)
 
     def edit(root):
@@ -97,6 +100,13 @@ def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauge
             _set(aw, "gaugezmin", value=0.1)
             _set(aw, "gaugezmax", value=DEPTH + 0.3)
             _set(aw, "savedata", value=1)
+        if paddle == "flap":
+            wp.tag = "flap"
+            for c in wp.findall("pistondir"):
+                wp.remove(c)
+            _set(wp, "variabledraft", value=0)
+            _set(wp, "flapaxis0", x=0, y=-1, z=0)
+            _set(wp, "flapaxis1", x=0, y=1, z=0)
         if flume != FLUME:
             mains = root.find("casedef/geometry/commands/mainlist")
             boxes = mains.findall("drawbox")
@@ -108,7 +118,7 @@ def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauge
         if gauges is not None:
             _set_gauges(root, gauges)
 
-    tag = tag or f"piston_dp{dp:g}_H{H:g}_T{T:g}_o{order}{'_awas' if awas else ''}_t{tmax:g}"
+    tag = tag or f"{paddle}_dp{dp:g}_H{H:g}_T{T:g}_o{order}{'_awas' if awas else ''}_t{tmax:g}"
     done = Path(workdir) / tag / "Run.done"
     if reuse and done.exists():
         wall, npart = done.read_text().split()
@@ -208,6 +218,23 @@ def validate(dps=(0.02, 0.01), workdir="validate_waves", threads=None, H=0.1, T=
         out(f"{dp:7.4g} {H / dp:5.1f} {s['np']:7d} {r['H']:8.4f} {100 * r['H_err']:+6.1f}% {r['L']:7.4f} "
             f"{100 * r['L_err']:+6.1f}% {wall:9.1f}  {'yes' if ok else 'NO'}"
             + ("" if H / dp >= 10 else " (H/dp < 10: informative)"))
+    return rows
+
+
+def flap_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, tmax=9.5, out=print, parallel=False):
+    """The template flume with a bottom-hinged flap (first order) and with the piston, at the same dp: H against the
+    wave asked for (the flap's stroke from its transfer function) and L against linear dispersion, both paddles, so
+    the flap's error can be told from the resolution's (issue 13: flap H within 5 %, L within 3 %)."""
+    f = theory.wave_facts(H, T, DEPTH)
+    out(f"flap check: h = {DEPTH} m, H = {H} m, T = {T} s (L = {f.L:.4f} m), dp {dp:g}, TimeMax {tmax} s")
+    runs = run_flumes([dict(dp=dp, workdir=workdir, H=H, T=T, tmax=tmax, threads=threads, paddle=pad)
+                       for pad in ("flap", "piston")], parallel)
+    rows = []
+    for pad, (od, wall, s) in zip(("flap", "piston"), runs):
+        r = analyse_flume(od, H, T)
+        rows.append(dict(r, paddle=pad, dp=dp, wall=wall, np=s["np"], H_over_dp=H / dp))
+        out(f"{pad:>6}: H {r['H']:.4f} m ({100 * r['H_err']:+.1f} %), L {r['L']:.4f} m ({100 * r['L_err']:+.1f} %), "
+            f"{r['ngauges']} gauges, {s['np']} particles, wall {wall:.0f} s")
     return rows
 
 

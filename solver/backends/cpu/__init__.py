@@ -19,7 +19,7 @@ from . import integrators as integ
 from . import neighbours
 from .interaction import build_interaction
 from .damping import apply_damping
-from .motion import rigid_translation
+from .motion import rigid_motion, rigid_translation
 from .sps import compute_sps_tau
 
 
@@ -62,6 +62,7 @@ class CpuBackend(Backend):
     symplectic_bound = staticmethod(integ.symplectic_bound)
     sps_tau = staticmethod(compute_sps_tau)
     rigid_translation = staticmethod(rigid_translation)
+    rigid_motion = staticmethod(rigid_motion)
     damping = staticmethod(apply_damping)
 
     def step_maxima(self, ace, vel, viscdt, fstart, vstart, end):
