@@ -123,10 +123,9 @@ def test_flap_run_rotates_the_paddle_about_its_hinge(tmp_path):
 
 @pytest.mark.validation
 def test_flap_wave_height_and_length(tmp_path):
-    # issue 13: flap H within 5 % of the transfer function, L within 3 % of dispersion. At dp 0.04 (H/dp 2.5) the
-    # flume itself loses height (the piston's H error there is the resolution's), so the flap is held to the
-    # piston's H within 5 % and to L within 3 %
+    # issue 13: flap H within 5 % of the transfer function, L within 3 % of dispersion. Measured at dp 0.04
+    # (H/dp 2.5): flap H -3.5 %, L -0.3 %; the piston in the same flume H -9.3 %, L -0.7 %
     from sphcli.validation.waves import flap_check
     flap, piston = flap_check(dp=0.04, workdir=tmp_path, threads=1, out=lambda *a: None, parallel=True)
+    assert abs(flap["H_err"]) < 0.05
     assert abs(flap["L_err"]) < 0.03
-    assert abs(flap["H"] / piston["H"] - 1) < 0.05

@@ -105,6 +105,45 @@ def wave_height_stats(t, eta_columns, t0=None, t1=None):
     return {k: np.array(v) for k, v in out.items()}
 
 
+def irregular_stats(t, eta, t0=None, t1=None, nperseg=None):
+    """Sea-state parameters of one gauge series over [t0, t1] (the series is resampled to its median step).
+
+    Spectral (Welch periodogram, Hann windows of ``nperseg`` samples, default a 16th of the record and at most
+    4096, half overlapping): m_n = int f^n S df over f > 0, Hm0 = 4 sqrt(m0), Tp = 1/f at the peak of S (a parabola
+    through the three bins at the maximum), Tm01 = m0/m1, Tm02 = sqrt(m0/m2). Zero up-crossing: H1/3 (mean of the
+    highest third of the waves), Hmax, and the number of waves. Returns a dict, plus ``f`` and ``S``."""
+    from scipy import signal              # here: a second of start-up that only this analysis needs
+    t = np.asarray(t, float)
+    eta = np.asarray(eta, float)
+    sel = _window(t, t0, t1)
+    t, eta = t[sel], eta[sel]
+    if len(t) < 16:
+        raise ValueError(f"{len(t)} samples in the window: too few for a spectrum")
+    dt = float(np.median(np.diff(t)))
+    tt = np.arange(t[0], t[-1] + 0.5 * dt, dt)
+    e = np.interp(tt, t, eta)
+    e = e - e.mean()
+    n = nperseg or int(min(4096, max(16, len(e) // 16)))
+    f, S = signal.welch(e, fs=1.0 / dt, nperseg=n, detrend="constant")
+    trap = np.trapezoid if hasattr(np, "trapezoid") else np.trapz
+    pos = f > 0
+    m0, m1, m2 = (float(trap(f[pos] ** k * S[pos], f[pos])) for k in (0, 1, 2))
+    i = int(np.argmax(S))
+    fpk = f[i]
+    if 0 < i < len(S) - 1:
+        a, b, c = S[i - 1], S[i], S[i + 1]
+        den = a - 2 * b + c
+        if den < 0:
+            fpk = f[i] + 0.5 * (a - c) / den * (f[1] - f[0])
+    H, _, _, _ = zero_crossing_waves(tt, e)
+    Hs = np.sort(H)[::-1]
+    third = Hs[:max(1, len(Hs) // 3)] if len(Hs) else Hs
+    return {"Hm0": 4.0 * math.sqrt(m0), "Tp": 1.0 / fpk if fpk > 0 else math.nan,
+            "Tm01": m0 / m1 if m1 > 0 else math.nan, "Tm02": math.sqrt(m0 / m2) if m2 > 0 else math.nan,
+            "H13": float(third.mean()) if len(third) else math.nan, "Hmax": float(Hs[0]) if len(Hs) else math.nan,
+            "n_waves": int(len(H)), "duration": float(tt[-1] - tt[0]), "f": f, "S": S}
+
+
 # ------------------------------------------------------------------------------ harmonic fits along a gauge line
 def harmonics(t, eta, omega):
     """Complex amplitudes (A0, A1, A2) with eta ~ A0 + Re(A1 e^{i omega t}) + Re(A2 e^{2 i omega t})."""

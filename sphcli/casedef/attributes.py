@@ -39,6 +39,8 @@ _AWAS_SETTINGS = {"startawas", "swl", "elevation", "gaugey", "gaugezmin", "gauge
 _SEGMENT = {"id", "duration", "next"}
 _FLAP_SETTINGS = {"mkbound", "start", "duration", "depth", "variabledraft", "waveorder", "waveheight", "waveperiod",
                   "gainstroke", "phase", "ramp"}
+_SPECTRUM_SETTINGS = {"mkbound", "waveorder", "start", "duration", "depth", "spectrum", "discretization",
+                      "waveheight", "waveperiod", "peakcoef", "waves", "randomseed", "ramptime", "gainstroke"}
 _SOLITARY_SETTINGS = ({"mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves"}
                       | {f"{k}{i}" for k in ("waveheight", "startcoef") for i in range(2, 11)})
 
@@ -117,6 +119,13 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     **{f"flap/{k}": VALUE for k in _FLAP_SETTINGS},
     "flap/flapaxis0": XYZ, "flap/flapaxis1": XYZ,
     "flap/savemotion": {"periods", "periodsteps", "xpos", "zpos", "time", "timedt"},
+    # wave paddles: irregular waves (sphcli.casedef.wavepaddles)
+    "wavepaddles/piston_spectrum": set(),
+    **{f"piston_spectrum/{k}": VALUE for k in _SPECTRUM_SETTINGS},
+    "piston_spectrum/serieini": {"value", "autofit"},
+    "piston_spectrum/pistondir": XYZ,
+    "piston_spectrum/savemotion": {"time", "timedt", "xpos", "zpos"},
+    "piston_spectrum/saveserie": {"timemin", "timemax", "timedt", "xpos"},
     # damping zones (sphcli.casedef.damping)
     "special/damping": set(), "damping/dampingzone": set(),
     "dampingzone/limitmin": XYZ, "dampingzone/limitmax": XYZ, "dampingzone/overlimit": VALUE,

@@ -38,6 +38,7 @@ from solver.waves.awas import AWASController
 from solver.waves.motion import MotionChain, MotionError, Segment
 from solver.waves.piston import PistonMotion
 from solver.waves.flap import FlapMotion
+from solver.waves.spectrum import DISCRETIZATIONS, SPECTRA, SpectrumMotion
 from solver.waves.solitary import MCCOWAN, THEORIES, SolitaryMotion, solitary_warnings
 
 from sphcli.errors import CaseError, NotSupportedError
@@ -48,9 +49,12 @@ PISTON_KEYS = ("mkbound", "start", "duration", "depth", "pistondir", "waveorder"
                "gainstroke", "phase", "ramp", "savemotion", "awas_zsurf")
 AWAS_KEYS = ("startawas", "swl", "elevation", "gaugex", "gaugey", "gaugezmin", "gaugezmax", "gaugedp",
              "coefmasslimit", "savedata", "limitace", "correction")
-PADDLE_NOT_SUPPORTED = ("piston_spectrum", "flap_spectrum", "piston_focused", "focused")
+PADDLE_NOT_SUPPORTED = ("flap_spectrum", "piston_focused", "focused")
 FLAP_KEYS = ("mkbound", "start", "duration", "depth", "variabledraft", "flapaxis0", "flapaxis1", "waveorder",
              "waveheight", "waveperiod", "gainstroke", "phase", "ramp", "savemotion")
+SPECTRUM_KEYS = ("mkbound", "waveorder", "start", "duration", "depth", "pistondir", "spectrum", "discretization",
+                 "waveheight", "waveperiod", "peakcoef", "waves", "randomseed", "serieini", "ramptime", "gainstroke",
+                 "savemotion", "saveserie")
 SOLITARY_KEYS = ("mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves", "pistondir",
                  "savemotion")
 G_DEFAULT = theory.G        # (SolitaryConfig has a field called theory)
@@ -193,6 +197,65 @@ class FlapConfig:
                  f"ramp {self.ramp:g} periods, phase {self.phase:g} pi"]
         for w in f.warnings:
             lines.append(f"  WARNING: {w}")
+        return "\n".join(lines)
+
+
+@dataclass
+class SpectrumConfig:
+    """``<piston_spectrum>``: first-order irregular waves from a piston (:mod:`solver.waves.spectrum`).
+    DualSPHysics's defaults: spectrum jonswap, discretization stretched, peakcoef 3.3, waves 50, randomseed 0,
+    serieini 0 (autofit false), ramptime 0, start 0, duration 0, gainstroke 1, pistondir (1,0,0)."""
+    mkbound: int
+    depth: float
+    waveheight: float                       #: significant wave height Hs
+    waveperiod: float                       #: peak period Tp
+    spectrum: str = "jonswap"
+    discretization: str = "stretched"
+    peakcoef: float = 3.3
+    waves: int = 50
+    randomseed: int = 0
+    serieini: float = 0.0
+    autofit: bool = False
+    ramptime: float = 0.0
+    start: float = 0.0
+    duration: float = 0.0
+    gainstroke: float = 1.0
+    pistondir: tuple = (1.0, 0.0, 0.0)
+    savemotion: dict | None = None
+    saveserie: dict | None = None
+    gravity: float = G_DEFAULT
+    file: str | None = None
+    line: int | None = None
+    awas = None
+
+    def motion(self) -> SpectrumMotion:
+        return SpectrumMotion(self.waveheight, self.waveperiod, self.depth, spectrum=self.spectrum,
+                              gamma=self.peakcoef, waves=self.waves, discretization=self.discretization,
+                              seed=self.randomseed, serieini=self.serieini, autofit=self.autofit,
+                              ramptime=self.ramptime, start=self.start, duration=self.duration,
+                              direction=self.pistondir, gainstroke=self.gainstroke, g=self.gravity)
+
+    def describe(self) -> str:
+        m = self.motion()
+        f = theory.wave_facts(self.waveheight, self.waveperiod, self.depth, 1, self.gravity)
+        m0 = float((m.amp ** 2).sum() / 2)
+        steep = [float(2 * a / (2 * np.pi / k)) for a, k in zip(m.amp, m.k)]
+        lines = [f"Wave paddle mkbound {self.mkbound}: irregular piston, order 1, {self.spectrum} spectrum"
+                 + (f" (peakcoef {self.peakcoef:g})" if self.spectrum == "jonswap" else ""),
+                 f"  Hs = {self.waveheight:g} m, Tp = {self.waveperiod:g} s, depth = {self.depth:g} m, Lp = "
+                 f"{f.L:.5g} m, kp h = {f.kh:.4g}; {self.waves} components ({self.discretization}) "
+                 f"{m.f[0]:.4g} .. {m.f[-1]:.4g} Hz, seed {self.randomseed}",
+                 f"  m0 of the components {m0:.4g} m^2 (Hm0 = 4 sqrt(m0) = {4 * np.sqrt(m0):.4g} m), largest "
+                 f"component H/L {max(steep):.3g}, paddle excursion up to {m.max_excursion():.4g} m",
+                 f"  series from {m.serieini:g} s{' (autofit)' if self.autofit else ''}, ramp {self.ramptime:g} s, "
+                 f"start {self.start:g} s, duration {'to the end' if self.duration == 0 else f'{self.duration:g} s'}"]
+        hmax = [float(theory.miche_hmax(2 * np.pi / k, k * self.depth)) for k in m.k]
+        over = [i for i, (a, hm) in enumerate(zip(m.amp, hmax)) if 2 * a > hm]
+        if over:
+            lines.append(f"  WARNING: {len(over)} component(s) above Miche's limit")
+        if 1.86 * self.waveheight > 0.78 * self.depth:
+            lines.append(f"  WARNING: Hmax ~ 1.86 Hs = {1.86 * self.waveheight:.3g} m exceeds the depth-limited "
+                         f"breaking height 0.78 h = {0.78 * self.depth:.3g} m: the largest waves break")
         return "\n".join(lines)
 
 
@@ -412,6 +475,92 @@ def parse_flap(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> Fl
     return FlapConfig(variabledraft=draft, flapaxis0=a0, flapaxis1=a1, **common)
 
 
+def parse_piston_spectrum(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> SpectrumConfig:
+    """One ``<piston_spectrum>`` -> :class:`SpectrumConfig` (first order; waveorder 2 is refused by name)."""
+    ctx = ctx or Ctx()
+    for c in children(elem):
+        if c.tag not in SPECTRUM_KEYS:
+            raise ctx.error(c, f"unknown element <{c.tag}> in <piston_spectrum>; expected one of "
+                               f"{', '.join(SPECTRUM_KEYS)}")
+    mkbound, e_mk = ctx.setting(elem, "mkbound", required=True, kind=int)
+    if mkbound < 0:
+        raise ctx.error(e_mk, "mkbound must not be negative")
+    order, e_ord = ctx.setting(elem, "waveorder", default=1, kind=int)
+    if order == 2:
+        raise ctx.error(e_ord, "waveorder 2 on a <piston_spectrum> is not supported yet: the second-order "
+                               "(subharmonic) correction is not implemented; use waveorder 1", NotSupportedError)
+    if order != 1:
+        raise ctx.error(e_ord, f"waveorder must be 1 or 2, not {order}")
+    depth, e_depth = ctx.setting(elem, "depth", required=True)
+    Hs, e_H = ctx.setting(elem, "waveheight", required=True)
+    Tp, e_T = ctx.setting(elem, "waveperiod", required=True)
+    gamma, e_g = ctx.setting(elem, "peakcoef", default=3.3)
+    nw, e_nw = ctx.setting(elem, "waves", default=50, kind=int)
+    seed, e_seed = ctx.setting(elem, "randomseed", default=0, kind=int)
+    ramptime, e_ramp = ctx.setting(elem, "ramptime", default=0.0)
+    start, e_start = ctx.setting(elem, "start", default=0.0)
+    duration, e_dur = ctx.setting(elem, "duration", default=0.0)
+    gain, e_gain = ctx.setting(elem, "gainstroke", default=1.0)
+    for v, e, name in ((depth, e_depth, "depth"), (Hs, e_H, "waveheight"), (Tp, e_T, "waveperiod"),
+                       (gamma, e_g, "peakcoef"), (gain, e_gain, "gainstroke")):
+        if not v > 0:
+            raise ctx.error(e, f"{name} must be positive, got {v:g}")
+    for v, e, name in ((ramptime, e_ramp, "ramptime"), (start, e_start, "start"), (duration, e_dur, "duration")):
+        if v < 0:
+            raise ctx.error(e, f"{name} must not be negative, got {v:g}")
+    if not 1 <= nw <= 100000:
+        raise ctx.error(e_nw, f"waves must be 1 to 100000, not {nw}")
+    if seed < 0:
+        raise ctx.error(e_seed, f"randomseed must not be negative, got {seed}")
+    texts = {}
+    for key, allowed in (("spectrum", SPECTRA), ("discretization", DISCRETIZATIONS)):
+        el = ctx.child(elem, key)
+        if el is None:
+            continue
+        v = (el.get("value") or "").strip().lower()
+        if key == "discretization" and v == "cosstretched":
+            raise ctx.error(el, "discretization cosstretched is not supported yet (regular, random, stretched)",
+                            NotSupportedError)
+        if v not in allowed:
+            raise ctx.error(el, f"{key} value=\"{el.get('value')}\": expected one of {', '.join(allowed)}")
+        texts[key] = v
+    if Hs / depth > 0.78:
+        raise ctx.error(e_H, f"waveheight {Hs:g} m in {depth:g} m of water: Hs/h = {Hs / depth:.3g} exceeds the "
+                             f"depth-limited breaking ratio 0.78")
+    serieini, autofit = 0.0, False
+    se = ctx.child(elem, "serieini")
+    if se is not None:
+        serieini = ctx.float_attr(se, "value", 0.0)
+        autofit = bool(ctx.bool_attr(se, "autofit", False))
+        if serieini < 0:
+            raise ctx.error(se, f"serieini must not be negative, got {serieini:g}")
+    pdir = (1.0, 0.0, 0.0)
+    pd = children(elem, "pistondir")
+    if pd:
+        pdir = ctx.point(pd[0])
+        n = float(np.linalg.norm(pdir))
+        if not n > 0:
+            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
+        pdir = tuple(float(c) / n for c in pdir)
+    if not gravity > 0:
+        raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
+    return SpectrumConfig(mkbound=mkbound, depth=depth, waveheight=Hs, waveperiod=Tp,
+                          spectrum=texts.get("spectrum", "jonswap"),
+                          discretization=texts.get("discretization", "stretched"), peakcoef=gamma, waves=nw,
+                          randomseed=seed, serieini=serieini, autofit=autofit, ramptime=ramptime, start=start,
+                          duration=duration, gainstroke=gain, pistondir=pdir,
+                          savemotion=_save_attrs(elem, ctx, "savemotion"), saveserie=_save_attrs(elem, ctx, "saveserie"),
+                          gravity=float(gravity), file=ctx.file, line=elem.sourceline)
+
+
+def _save_attrs(elem, ctx: Ctx, tag: str) -> dict | None:
+    sm = children(elem, tag)
+    if not sm:
+        return None
+    return {k: ctx.number(sm[0], k, v) for k, v in sm[0].attrib.items()
+            if k not in ("comment", "units_comment", "cmt") and not k.startswith("_")}
+
+
 def parse_piston_solitary(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> SolitaryConfig:
     """One ``<piston_solitary>`` -> :class:`SolitaryConfig` (every wave below McCowan's breaking limit)."""
     ctx = ctx or Ctx()
@@ -518,7 +667,8 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
 #: object with ``displacement(t)``, ``velocity(t)`` (scalars along ``direction``, a unit 3-vector) and
 #: ``max_excursion()``, which is all the run's motion coupling (:mod:`sphcli.run.motion`) uses. Registering a tag
 #: here is what makes it supported; the tags in PADDLE_NOT_SUPPORTED are refused by name.
-GENERATORS = {"piston": parse_piston, "flap": parse_flap, "piston_solitary": parse_piston_solitary}
+GENERATORS = {"piston": parse_piston, "flap": parse_flap, "piston_spectrum": parse_piston_spectrum,
+              "piston_solitary": parse_piston_solitary}
 
 
 def check_paddles_move(paddles: WavePaddles, motion: "MotionDef") -> None:

@@ -65,6 +65,44 @@ def waveheight(elevation_csv, t0, t1, swl, prefix):
     click.echo(f"wrote {p}.csv, {p}.png ({len(x)} gauges)")
 
 
+@analyse.command("seastate")
+@click.argument("elevation_csv", type=click.Path(path_type=Path))
+@click.option("--t0", type=float, default=None, help="Ignore t < t0 (warm-up, ramp, travel time).")
+@click.option("--t1", type=float, default=None)
+@click.option("--swl", type=float, default=0.0, show_default=True, help="Still-water level (eta = z - swl).")
+@click.option("--hs", type=float, default=None, help="Target Hs [m]: draws the target spectrum.")
+@click.option("--tp", type=float, default=None, help="Target Tp [s].")
+@click.option("--gamma", type=float, default=3.3, show_default=True, help="Target JONSWAP peak coefficient (1: PM).")
+@_out_opt("SeaState")
+def seastate(elevation_csv, t0, t1, swl, hs, tp, gamma, prefix):
+    """Irregular waves: Hm0, Tp, Tm01, Tm02 (spectrum), H1/3, Hmax (zero up-crossing) per gauge, and the spectra,
+    with the target JONSWAP spectrum when --hs and --tp are given."""
+    c = read_measure_csv(elevation_csv)
+    x = c.positions.get("x", np.arange(len(c.columns), dtype=float))
+    data = np.asarray(c.data, float).reshape(len(c.time), -1)
+    try:
+        st = [waves.irregular_stats(c.time, data[:, j] - swl, t0, t1) for j in range(data.shape[1])]
+    except ValueError as exc:
+        raise UserError(f"{elevation_csv}: {exc}") from None
+    keys = ["Hm0", "Tp", "Tm01", "Tm02", "H13", "Hmax", "n_waves", "duration"]
+    p = _prefix(prefix, elevation_csv, "SeaState")
+    write_table(f"{p}.csv", ["x [m]", "Hm0 [m]", "Tp [s]", "Tm01 [s]", "Tm02 [s]", "H1/3 [m]", "Hmax [m]",
+                             "n_waves", "duration [s]"], [x] + [np.array([s[k] for s in st]) for k in keys])
+    plt, (fig, ax) = plt_figure(figsize=(7, 4.5))
+    for xi, s in zip(x, st):
+        ax.plot(s["f"], s["S"], lw=1, label=f"x = {xi:g} m: Hm0 {s['Hm0']:.3g} m, Tp {s['Tp']:.3g} s")
+    if hs is not None and tp is not None:
+        from solver.waves.spectrum import spectrum_density
+        ff = np.linspace(0.3 / tp, 3.0 / tp, 400)
+        ax.plot(ff, spectrum_density(ff, hs, tp, gamma), "k--", lw=1.5, label=f"target (Hs {hs:g} m, Tp {tp:g} s)")
+    ax.set_xlim(0, 3.0 / (tp or st[0]["Tp"]))
+    ax.set_xlabel("f [Hz]")
+    ax.set_ylabel("S [m^2/Hz]")
+    ax.legend(fontsize=7)
+    save_png(fig, f"{p}.png")
+    click.echo(f"wrote {p}.csv, {p}.png ({len(x)} gauges)")
+
+
 @analyse.command("phaseavg")
 @click.argument("csv", type=click.Path(path_type=Path))
 @_avg_opts

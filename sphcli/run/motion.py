@@ -402,5 +402,59 @@ def build_motion_driver(case, init, outdir=None, h=None, log=None, record_awas=F
     if setup is None:
         return None
     mks, moving_obj, chains, pistons, awas = setup
-    return MotionDriver(mks, moving_obj, chains, pistons, awas, outdir or case.xml_path.parent, case.constants,
-                        log=log)
+    out = Path(outdir or case.xml_path.parent)
+    for cfg, pm in pistons.values():
+        for line in write_paddle_series(cfg, pm, out, case.parameters):
+            if log is not None:
+                log(line)
+    return MotionDriver(mks, moving_obj, chains, pistons, awas, out, case.constants, log=log)
+
+
+def _target_eta(pm, x: float, t: float) -> float:
+    f = getattr(pm, "target_elevation", None) or getattr(pm, "elevation")
+    return float(f(x, t))
+
+
+def write_paddle_series(cfg, pm, outdir, parameters) -> list[str]:
+    """A paddle's ``<savemotion>`` (and a spectrum's ``<saveserie>``): the prescribed motion as semicolon CSVs in
+    the run folder, ``WavePaddle_mkbound<mk>_Motion.csv`` (time; displacement; velocity [; eta at xpos]) and
+    ``WavePaddle_mkbound<mk>_Serie.csv`` (time; displacement [; eta at xpos]). Times: ``periods`` x
+    ``periodsteps`` of a regular wave, else ``time`` (default the case's TimeMax) every ``timedt`` (default its
+    TimeOut); saveserie from ``timemin`` to ``timemax``. The elevation is the target wave of the generator's theory at
+    ``xpos`` in front of the paddle's rest position. Returns the log lines (what was written; ``zpos``, the depth of
+    DualSPHysics's theoretical orbital velocity, is not written, and that is said)."""
+    lines = []
+    outdir = Path(outdir)
+    for kind, spec in (("Motion", getattr(cfg, "savemotion", None)), ("Serie", getattr(cfg, "saveserie", None))):
+        if not spec:
+            continue
+        if kind == "Motion" and "periods" in spec and hasattr(cfg, "waveperiod"):
+            T = float(cfg.waveperiod)
+            steps = max(1, int(spec.get("periodsteps", 20)))
+            ts = float(getattr(cfg, "start", 0.0)) + np.arange(int(spec["periods"] * steps) + 1) * (T / steps)
+        elif kind == "Motion":
+            tmax = float(spec.get("time", parameters.get("TimeMax") or 0.0))
+            dt = float(spec.get("timedt", parameters.get("TimeOut") or 0.1))
+            ts = np.arange(0.0, tmax + 0.5 * dt, dt)
+        else:
+            dt = float(spec.get("timedt", 0.1))
+            ts = np.arange(float(spec.get("timemin", 0.0)), float(spec.get("timemax", 100.0)) + 0.5 * dt, dt)
+        xpos = spec.get("xpos")
+        head = ["time [s]", "displacement [m]"] + (["velocity [m/s]"] if kind == "Motion" else [])
+        if xpos is not None:
+            head.append(f"eta at x={xpos:g} [m]")
+        rows = []
+        for t in ts:
+            row = [t, float(pm.displacement(t))]
+            if kind == "Motion":
+                row.append(float(pm.velocity(t)))
+            if xpos is not None:
+                row.append(_target_eta(pm, float(xpos), float(t)))
+            rows.append(";".join(f"{v:.9g}" for v in row))
+        path = outdir / f"WavePaddle_mkbound{cfg.mkbound}_{kind}.csv"
+        atomic_write_text(path, ";".join(head) + "\n" + "\n".join(rows) + "\n")
+        lines.append(f"wave paddle mkbound {cfg.mkbound}: <{'savemotion' if kind == 'Motion' else 'saveserie'}> "
+                     f"wrote {path.name} ({len(rows)} rows)"
+                     + (f"; zpos = {spec['zpos']:g} (the theoretical orbital velocity there) is not written"
+                        if "zpos" in spec else ""))
+    return lines

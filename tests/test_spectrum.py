@@ -1,0 +1,117 @@
+"""Irregular waves, first order (solver.waves.spectrum, DualSPHysics's <piston_spectrum>), the sea-state analysis
+(``sph analyse seastate``) and the paddles' <savemotion>/<saveserie> files.
+
+The synthesis against its spectrum (the components' m0 is Hs^2/16; stretched frequencies stay in their bins; one
+seed, one series); the analysis against a long synthetic record of known spectrum (Hm0, Tp, Tm01, Tm02 within the
+statistical spread of 300 peak periods); the parser; and a short run writing the motion files.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from solver.waves import theory
+from solver.waves.spectrum import FMAX_COEF, FMIN_COEF, SpectrumMotion, components, spectrum_density
+from sphcli.analysis.waves import irregular_stats
+from sphcli.casedef import load_case_def
+from sphcli.errors import CaseError, NotSupportedError
+
+from test_special_sections import PISTON_CASE
+
+SPEC = """<piston_spectrum>
+    <mkbound value="1" /> <waveorder value="{order}" /> <depth value="0.5" /> <spectrum value="jonswap" />
+    <discretization value="{disc}" /> <waveheight value="0.1" /> <waveperiod value="1.5" /> <peakcoef value="3.3" />
+    <waves value="64" /> <randomseed value="7" /> <serieini value="0" autofit="true" /> <ramptime value="1" />
+    <savemotion time="0.6" timedt="0.05" xpos="2.0" zpos="-0.26" />
+    <saveserie timemin="0" timemax="5" timedt="0.1" xpos="1" />
+</piston_spectrum>"""
+
+
+@pytest.mark.parametrize("gamma", [1.0, 3.3])
+def test_spectrum_integrates_to_hs(gamma):
+    fp = 1 / 1.5
+    f = np.linspace(FMIN_COEF * fp, FMAX_COEF * fp, 40001)
+    m0 = np.trapezoid(spectrum_density(f, 0.1, 1.5, gamma), f)
+    assert m0 == pytest.approx(0.1 ** 2 / 16, rel=1e-6)
+    assert f[np.argmax(spectrum_density(f, 0.1, 1.5, gamma))] == pytest.approx(fp, rel=2e-3)
+
+
+@pytest.mark.parametrize("disc", ["regular", "random", "stretched"])
+def test_components_carry_the_spectrum(disc):
+    f, df, a, ph = components(0.1, 1.5, 3.3, 400, disc, seed=5)
+    assert np.sum(a ** 2 / 2) == pytest.approx(0.1 ** 2 / 16, rel=0.03)
+    assert np.all(np.diff(f) > 0) and np.all((ph >= 0) & (ph < 2 * np.pi))
+    if disc == "stretched":              # each inside its own equal bin, not at the centre
+        fp = 1 / 1.5
+        left = FMIN_COEF * fp + df[0] * np.arange(400)
+        assert np.all((f >= left) & (f < left + df[0])) and not np.allclose(f, left + df[0] / 2)
+    f2, _, _, ph2 = components(0.1, 1.5, 3.3, 400, disc, seed=5)
+    assert np.array_equal(f, f2) and np.array_equal(ph, ph2)
+
+
+def test_paddle_strokes_are_the_piston_transfer():
+    m = SpectrumMotion(0.1, 1.5, 0.5, waves=32, seed=2, ramptime=0.0)
+    np.testing.assert_allclose(m.stroke_amp * theory.piston_transfer(m.k * 0.5), m.amp, rtol=1e-12)
+    assert m.displacement(0.0) == 0.0
+    ts = np.linspace(0.0, 4.0, 4001)
+    x = np.array([m.displacement(t) for t in ts])
+    v = np.array([m.velocity(t) for t in ts])
+    assert np.abs(np.gradient(x, ts) - v)[3:-3].max() < 2e-3 * np.abs(v).max()
+
+
+def test_seastate_of_a_synthetic_record():
+    # 300 peak periods of the linear target series: the spectral estimates scatter by a few % (chi-square with
+    # ~2 x 16 x 2 degrees of freedom per bin), so Hm0 within 3 %, the periods within 5 %
+    m = SpectrumMotion(0.1, 1.5, 0.5, waves=300, seed=11)
+    t = np.arange(0.0, 450.0, 0.05)
+    eta = (m.amp[None, :] * np.cos(np.outer(t, m.omega) + m.phase[None, :])).sum(axis=1)
+    st = irregular_stats(t, eta)
+    f = np.linspace(FMIN_COEF / 1.5, FMAX_COEF / 1.5, 20001)
+    S = spectrum_density(f, 0.1, 1.5, 3.3)
+    m0, m1, m2 = (np.trapezoid(f ** k * S, f) for k in (0, 1, 2))
+    assert st["Hm0"] == pytest.approx(0.1, rel=0.03)
+    assert st["Tp"] == pytest.approx(1.5, rel=0.05)
+    assert st["Tm01"] == pytest.approx(m0 / m1, rel=0.05)
+    assert st["Tm02"] == pytest.approx(math.sqrt(m0 / m2), rel=0.05)
+    assert 0.85 < st["H13"] / st["Hm0"] < 1.05 and st["Hmax"] > st["H13"]
+
+
+def _case(tmp_path, order=1, disc="stretched"):
+    text = PISTON_CASE.read_text()
+    a, b = text.index("<piston>"), text.index("</piston>") + len("</piston>")
+    src = tmp_path / "Spec_Def.xml"
+    src.write_text(text[:a] + SPEC.format(order=order, disc=disc) + text[b:])
+    return src
+
+
+def test_case_errors(tmp_path):
+    with pytest.raises(NotSupportedError, match="waveorder 2 on a <piston_spectrum>"):
+        load_case_def(_case(tmp_path, order=2))
+    with pytest.raises(NotSupportedError, match="cosstretched"):
+        load_case_def(_case(tmp_path, disc="cosstretched"))
+    with pytest.raises(CaseError, match="expected one of regular, random, stretched"):
+        load_case_def(_case(tmp_path, disc="strechted"))
+
+
+def test_run_writes_savemotion_and_saveserie(tmp_path):
+    from sphcli.gencase.build import gencase
+    from sphcli.run.runner import Run
+    from sphcli.validation.cases import edit_case
+    xml = edit_case(_case(tmp_path), tmp_path / "run" / "Spec_Def.xml", dp=0.1,
+                    parameters={"TimeMax": 0.3, "TimeOut": 0.3})
+    case = load_case_def(xml)
+    (cfg,) = case.wavepaddles.pistons
+    assert cfg.autofit and "irregular piston, order 1, jonswap" in cfg.describe()
+    out = tmp_path / "run"
+    gencase(case, out)
+    lines = []
+    Run(out, progress=False, log=lines.append).run()
+    mot = np.loadtxt(out / "WavePaddle_mkbound1_Motion.csv", delimiter=";", skiprows=1)
+    ser = np.loadtxt(out / "WavePaddle_mkbound1_Serie.csv", delimiter=";", skiprows=1)
+    m = cfg.motion()
+    assert mot.shape == (13, 4) and ser.shape == (51, 3)
+    np.testing.assert_allclose(mot[:, 1], [m.displacement(t) for t in mot[:, 0]], rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(ser[:, 2], [m.target_elevation(1.0, t) for t in ser[:, 0]], rtol=1e-8, atol=1e-12)
+    assert any("zpos = -0.26" in ln and "not written" in ln for ln in lines)
