@@ -115,3 +115,22 @@ def test_run_writes_savemotion_and_saveserie(tmp_path):
     np.testing.assert_allclose(mot[:, 1], [m.displacement(t) for t in mot[:, 0]], rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose(ser[:, 2], [m.target_elevation(1.0, t) for t in ser[:, 0]], rtol=1e-8, atol=1e-12)
     assert any("zpos = -0.26" in ln and "not written" in ln for ln in lines)
+
+
+def test_seastate_command(tmp_path, sph_main):
+    # the CLI on a MeasureTool-layout elevation CSV of two gauges of the same synthetic sea: the table and plot
+    from sphcli.analysis.io import read_table
+    from sphcli.measure.csvio import write_measure_csv
+    m = SpectrumMotion(0.1, 1.5, 0.5, waves=200, seed=3)
+    t = np.arange(0.0, 300.0, 0.05)
+    eta = np.stack([(m.amp[None, :] * np.cos(np.outer(t, m.omega) + m.phase - m.k * x)).sum(axis=1)
+                    for x in (1.0, 2.0)], axis=1)
+    xs = np.array([1.0, 2.0])
+    write_measure_csv(tmp_path / "G_Elevation.csv", [("PosX [m]:", xs), ("PosY [m]:", 0 * xs), ("PosZ [m]:", 0 * xs)],
+                      ["Elevation_0 [m]", "Elevation_1 [m]"], np.arange(len(t)), t, eta, precision=9)
+    code, out, err = sph_main("analyse", "seastate", tmp_path / "G_Elevation.csv", "--hs", 0.1, "--tp", 1.5,
+                              "-o", tmp_path / "ss")
+    assert code == 0, err
+    tab = read_table(tmp_path / "ss.csv")
+    assert np.all(np.abs(tab["hm0"] / 0.1 - 1) < 0.04) and np.all(np.abs(tab["tp"] / 1.5 - 1) < 0.06)
+    assert (tmp_path / "ss.png").stat().st_size > 1000
