@@ -297,7 +297,7 @@ def test_unknown_element(tmp_path):
     _err(tmp_path, case_xml("", constants='<coefh value="1"/>\n<rhopzero value="1000"/>'), "<rhopzero")
 
 
-@pytest.mark.parametrize("elem", ["drawcylinder", "drawcone", "drawsphere", "drawbeach", "fillpoint"])
+@pytest.mark.parametrize("elem", ["drawellipsoid", "drawcone", "drawpyramid", "drawbeach", "fillpoint"])
 def test_not_supported_commands(tmp_path, elem):
     err = _err(tmp_path, case_xml(TANK + f'\n    <{elem} radius="1"/>'), f"<{elem}", NotSupportedError)
     assert f"{elem} is not supported yet" in str(err)

@@ -194,7 +194,7 @@ BAD_CASES = {
     "unknown_parameter": ('key="ShiftTFS"', 'key="ShiftTFZ"', "unknown parameter 'ShiftTFZ'"),
     "missing_dp": ('<definition dp="0.01" units_comment="metres (m)">', '<definition>', "missing attribute 'dp'"),
     "pointmin_above": ('<pointmin x="-1" y="0" z="-1" />', '<pointmin x="-1" y="0" z="9" />', "is above"),
-    "not_supported": ('<setmkbound mk="0" />', '<drawcylinder radius="1"/>', "drawcylinder is not supported yet"),
+    "not_supported": ('<setmkbound mk="0" />', '<drawellipsoid radius="1"/>', "drawellipsoid is not supported yet"),
     "fillbox_seed": ('<setmkbound mk="0" />\n',
                      '<fillbox x="0" y="0" z="0"><modefill>void</modefill><point x="0" y="-1" z="0"/>'
                      '<size x="1" y="2" z="1"/></fillbox>\n<setmkbound mk="0" />\n', "lands on a drawn node"),

@@ -24,7 +24,7 @@ one (CasePump: ``<fillbox mkbound>``) is refused by name.
 """
 from __future__ import annotations
 
-from sphcli.errors import NotSupportedError
+from sphcli.errors import CaseError, NotSupportedError
 from sphcli.casedef.xmlutil import Ctx, is_active, nearest
 
 INFORMATIONAL = frozenset({"comment", "units_comment", "cmt"})
@@ -75,6 +75,13 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     "drawbox/layers": {"vdp"},
     "mainlist/fillbox": XYZ,
     "fillbox/modefill": set(),
+    # solid primitives, transforms and shape files (sphcli.gencase.draw_prims, sphcli.gencase.draw)
+    "mainlist/drawprism": {"mask"}, "drawprism/point": XYZ,
+    "mainlist/drawsphere": {"radius"}, "drawsphere/point": XYZ,
+    "mainlist/drawcylinder": {"radius", "mask"}, "drawcylinder/point": XYZ,
+    "mainlist/drawpoint": XYZ, "mainlist/drawpoints": set(), "drawpoints/point": XYZ,
+    "mainlist/move": XYZ, "mainlist/rotate": {"ang", "x", "y", "z"}, "mainlist/matrixreset": set(),
+    "mainlist/shapeout": {"file", "reset"},
     "fillbox/point": XYZ, "fillbox/size": XYZ, "fillbox/endpoint": XYZ,
     **{f"mainlist/{t}": {"file", "autofill", "advanced"} for t in ("drawfilestl", "drawfileply", "drawfilevtk")},
     **{f"{t}/{c}": XYZ for t in ("drawfilestl", "drawfileply", "drawfilevtk")
@@ -197,17 +204,27 @@ def check_element(elem, ctx: Ctx, key: str | None = None) -> None:
                               f"{takes} (and comment, units_comment)")
 
 
-def check_attributes(root, ctx: Ctx) -> None:
+def check_attributes(root, ctx: Ctx, collect=None) -> None:
     """Check every active element of a case definition against the table (module doc); raises on the first
-    unknown or unsupported attribute, in document order."""
+    unknown or unsupported attribute, in document order. With ``collect`` (a function taking the CaseError), each
+    element's problem is handed to it and the walk goes on (``sph gencase --check``)."""
+    def one(elem):
+        if collect is None:
+            check_element(elem, ctx)
+            return
+        try:
+            check_element(elem, ctx)
+        except CaseError as exc:
+            collect(exc)
+
     def walk(elem):
         for c in elem:
             if not is_active(c):
                 continue                        # comments, and elements commented out with a leading '_'
             if c.tag in GENERATED and elem.tag == "execution":
                 continue
-            check_element(c, ctx)
+            one(c)
             walk(c)
     if is_active(root):
-        check_element(root, ctx)
+        one(root)
         walk(root)

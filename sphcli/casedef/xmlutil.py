@@ -16,7 +16,97 @@ from sphcli.errors import CaseError, UserError
 from sphcli.casedef.expr import ExprError, evaluate
 
 
+#: 'warning: ...' lines of files read leniently, per file path, until a :class:`Ctx` of that file takes them
+_PARSE_WARNINGS: dict[str, list[str]] = {}
+
+
+def _tinyxml_repairs(text: str) -> tuple[str, dict[str, int]]:
+    """Repair, in place and keeping every line where it was, the three defects DualSPHysics's own example XMLs have
+    that its TinyXML parser reads and a conforming parser refuses: an ``<?xml?>`` declaration after a comment, ``--``
+    inside a comment, an unescaped ``<`` in an attribute value. Returns the text and {defect: first line}.
+
+    Why a pre-pass and not lxml's recover mode: recovery guesses (it may drop an element or an attribute in silence);
+    these three repairs change no element and no attribute, so the file reads as TinyXML reads it."""
+    out: list[str] = []
+    fixes: dict[str, int] = {}
+    i, n, line = 0, len(text), 1
+    seen_markup = False
+
+    def fix(kind):
+        fixes.setdefault(kind, line)
+
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line += 1
+        if c != "<":
+            out.append(c)
+            i += 1
+            continue
+        if text.startswith("<!--", i):
+            end = text.find("-->", i + 4)
+            if end < 0:
+                out.append(text[i:])
+                break
+            body = text[i + 4:end]
+            if "--" in body or body.endswith("-"):
+                fix("'--' inside a comment")
+                body = body.replace("--", "- ")
+                if body.endswith("-"):
+                    body = body[:-1] + " "
+            out.append("<!--" + body + "-->")
+            line += body.count("\n")
+            i = end + 3
+            seen_markup = True
+            continue
+        if text.startswith("<?xml", i) and seen_markup:
+            end = text.find("?>", i)
+            if end >= 0:
+                fix("an XML declaration after a comment")
+                decl = text[i:end + 2]
+                out.append("".join(ch if ch == "\n" else " " for ch in decl))
+                line += decl.count("\n")
+                i = end + 2
+                continue
+        if text.startswith("<![CDATA[", i) or text.startswith("<?", i) or text.startswith("<!", i):
+            close = "]]>" if text.startswith("<![CDATA[", i) else ("?>" if text[i + 1] == "?" else ">")
+            end = text.find(close, i)
+            end = n if end < 0 else end + len(close)
+            out.append(text[i:end])
+            line += text[i:end].count("\n")
+            i = end
+            seen_markup = True
+            continue
+        # a tag: copy it, escaping '<' and '>' inside quoted attribute values
+        seen_markup = True
+        out.append(c)
+        i += 1
+        quote = None
+        while i < n:
+            c = text[i]
+            if c == "\n":
+                line += 1
+            if quote:
+                if c == quote:
+                    quote = None
+                elif c == "<":
+                    fix("an unescaped '<' in an attribute value")
+                    c = "&lt;"
+            elif c in "\"'":
+                quote = c
+            elif c == ">":
+                out.append(c)
+                i += 1
+                break
+            out.append(c)
+            i += 1
+    return "".join(out), fixes
+
+
 def parse_xml(path) -> etree._ElementTree:
+    """Parse a case XML with line numbers. A file that is not well-formed only through the defects TinyXML (the
+    parser of DualSPHysics) accepts is read after :func:`_tinyxml_repairs`, with one ``warning:`` line naming the
+    file, the line of each defect and what was wrong (handed to the file's :class:`Ctx`: ``Ctx.warnings``)."""
     path = Path(path)
     if not path.exists():
         raise UserError(f"case file not found: {path}")
@@ -27,15 +117,39 @@ def parse_xml(path) -> etree._ElementTree:
     except OSError as exc:
         raise UserError(f"cannot read {path}: {exc.strerror}") from None
     parser = etree.XMLParser(remove_blank_text=False, resolve_entities=False, no_network=True)
+    _PARSE_WARNINGS.pop(str(path), None)
     try:
         root = etree.fromstring(data, parser, base_url=str(path))
     except etree.XMLSyntaxError as exc:
-        line = exc.lineno if exc.lineno else None
-        msg = exc.msg or str(exc)
-        # lxml appends ", line N, column M" to its message; we report the line ourselves.
-        msg = msg.split(", line ")[0]
-        raise CaseError(f"malformed XML: {msg}", file=str(path), line=line) from None
+        root = _lenient(data, parser, path)
+        if root is None:
+            line = exc.lineno if exc.lineno else None
+            msg = exc.msg or str(exc)
+            # lxml appends ", line N, column M" to its message; we report the line ourselves.
+            msg = msg.split(", line ")[0]
+            raise CaseError(f"malformed XML: {msg}", file=str(path), line=line) from None
     return etree.ElementTree(root)
+
+
+def _lenient(data: bytes, parser, path: Path):
+    """The root of ``data`` read after the TinyXML repairs, or None when they do not make it well-formed."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return None
+    fixed, fixes = _tinyxml_repairs(text)
+    if not fixes:
+        return None
+    try:
+        root = etree.fromstring(fixed.encode("utf-8"), parser, base_url=str(path))
+    except (etree.XMLSyntaxError, ValueError):
+        return None
+    what = "; ".join(f"{kind} (line {ln})" for kind, ln in sorted(fixes.items(), key=lambda kv: kv[1]))
+    first = min(fixes.values())
+    _PARSE_WARNINGS[str(path)] = [
+        f"warning: {path}:{first}: not well-formed XML: {what}; read as DualSPHysics (TinyXML) reads it: fix the "
+        f"file so that other XML tools read it too"]
+    return root
 
 
 def is_active(elem) -> bool:
@@ -64,6 +178,8 @@ class Ctx:
     def __init__(self, file=None, names: dict | None = None):
         self.file = None if file is None else str(file)
         self.names: dict[str, float] = dict(names or {})
+        #: 'warning: ...' lines of reading the file (a TinyXML-only file read leniently: :func:`parse_xml`)
+        self.warnings: list[str] = list(_PARSE_WARNINGS.get(self.file, [])) if self.file else []
 
     def error(self, elem, message: str, cls=CaseError):
         tag = elem.tag if elem is not None and isinstance(elem.tag, str) else None

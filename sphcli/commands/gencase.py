@@ -5,6 +5,9 @@ Prints what GenCase prints that a user checks: particles per mk (type, mk, mkbou
 checks (a box clipped by the definition, c0 set by its floor, Mach number, h/dp, H/dp: :mod:`sphcli.gencase.checks`)
 and the files written. Any mistake in the case is one ``error: file:line <element>: ...`` line (exit 2) and nothing
 is written.
+
+``--check CASE_XML`` lists every problem of the case at once (``error:`` / ``not supported:`` lines with file and
+line, then the ``warning:`` lines), writes nothing, and exits 2 when any blocks generation.
 """
 from __future__ import annotations
 
@@ -20,11 +23,39 @@ def _xyz(p) -> str:
     return "(" + ", ".join(f"{v:.6g}" for v in p) + ")"
 
 
+def _check(case_xml: str) -> None:
+    """``--check``: every problem at once (:mod:`sphcli.gencase.check_case`), nothing written; exit 2 if any."""
+    from sphcli.errors import UserError
+    from sphcli.gencase.check_case import check_case
+    rep = check_case(case_xml)
+    for p in rep.problems:
+        click.echo(f"{p.label}: {p.message}")
+    for w in rep.warnings:
+        click.echo(w)
+    n_ns = sum(p.not_supported for p in rep.problems)
+    if rep.problems:
+        raise UserError(f"{len(rep.problems)} problems block gencase ({n_ns} not supported, "
+                        f"{len(rep.problems) - n_ns} errors; listed above), {len(rep.warnings)} warnings",
+                        file=case_xml)
+    click.echo(f"check: {case_xml}: no problem blocks gencase ({rep.particles} particles), "
+               f"{len(rep.warnings)} warnings")
+
+
 @click.command("gencase")
 @click.argument("case_xml", type=click.Path(dir_okay=False, path_type=str))
-@click.argument("outdir", type=click.Path(file_okay=False, path_type=str))
-def gencase_cmd(case_xml: str, outdir: str):
+@click.argument("outdir", required=False, type=click.Path(file_okay=False, path_type=str))
+@click.option("--check", "check_only", is_flag=True,
+              help="List every unsupported or wrong element of CASE_XML with its line, write nothing; exit 2 when "
+                   "any blocks generation.")
+def gencase_cmd(case_xml: str, outdir: str | None, check_only: bool):
     """Generate the particles of CASE_XML (a DualSPHysics *_Def.xml) into OUTDIR."""
+    if check_only:
+        if outdir is not None:
+            raise click.UsageError("--check writes nothing: give only CASE_XML")
+        _check(case_xml)
+        return
+    if outdir is None:
+        raise click.UsageError("missing argument 'OUTDIR' (or use --check CASE_XML)")
     case = load_case_def(case_xml)
     res = gencase(case, outdir)
     c, mkc = res.constants, case.mkconfig

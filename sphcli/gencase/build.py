@@ -7,6 +7,7 @@ an interrupted run never leaves a case that :func:`sphcli.casedef.load_resolved_
   (``rhopgradient``), ids numbered fixed boundary first, then moving, floating, fluid; inside a type by mk, inside an
   mk in lattice order (x slowest, z fastest), which is GenCase's numbering;
 * ``<Name>_All.vtk``, ``<Name>_Bound.vtk``, ``<Name>_Fluid.vtk``: the same particles for ParaView;
+* ``<Name>_<file>_Actual.vtk`` for each mainlist ``<shapeout file>``: the drawn shapes (:mod:`.shapeout`);
 * ``<Name>.xml``: the case with ``#expr`` values evaluated, plus ``<execution><particles>`` (mk blocks) and
   ``<constants>`` as GenCase writes them, plus sphcli's extras: ``<constants>`` also holds ``speedsound``, ``hswl``,
   ``coefh`` and ``speedsystem``, and ``<execution><domain><posmin/><posmax/></domain>`` holds the resolved
@@ -275,6 +276,8 @@ def gencase(case_def: CaseDef, outdir) -> GenResult:
     vtks = {outdir / f"{name}_All.vtk": _vtk(data, mk, slice(None), f"{name} all particles"),
             outdir / f"{name}_Bound.vtk": _vtk(data, mk, ~fluid, f"{name} boundary particles"),
             outdir / f"{name}_Fluid.vtk": _vtk(data, mk, fluid, f"{name} fluid particles")}
+    from sphcli.gencase.shapeout import shape_files          # <shapeout>: <Name>_<file>_Actual.vtk
+    vtks.update({outdir / f: b for f, b in shape_files(name, case_def.draw_shapes).items()})
     try:
         outdir.mkdir(parents=True, exist_ok=True)
         h5 = outdir / f"{name}.h5"

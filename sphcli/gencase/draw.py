@@ -5,8 +5,16 @@ Implemented here (DualSPHysics element -> handler):
 * ``setmkbound mk`` / ``setmkfluid mk`` / ``setmkvoid``: the mk painted by later commands (mk numbers follow
   ``<mkconfig>``, :class:`sphcli.casedef.mk.MkConfig`: bound mk = mkbound + fluidcount + 1, fluid mk = mkfluid + 1;
   void erases nodes).
-* ``setdrawmode mode="full|solid|face|wire"`` and ``setshapemode`` (accepted; shape mode only matters to
-  ``shapeout``, which we do not support yet).
+* ``setdrawmode mode="full|solid|face|wire"``: ``full`` draws a solid with its faces, ``face`` only the faces,
+  ``solid`` only the nodes strictly inside (GenCase 5.0, measured: a 5 x 5 node box gives 25, 16 and 9);
+  ``setshapemode`` (``actual``/``real``, ``dp``, ``bound``: what ``shapeout`` writes).
+* ``shapeout file="NAME" reset="false"``: writes the shapes drawn since the start (or the last ``reset="true"``)
+  as ``<Case>_NAME_Actual.vtk`` (:mod:`sphcli.gencase.shapeout`); the ``dp`` shape mode's ``_Dp.vtk`` files are not
+  written (a warning says so).
+* ``move x y z``, ``rotate ang x y z`` (degrees about the axis (x, y, z) through the origin), ``matrixreset``: the
+  current transformation, applied to every later draw command (GenCase's matrix: a later ``move``/``rotate`` acts
+  on the object before the earlier ones). Boxes and fills take translations only; shapes and mesh files take any.
+* ``drawprism``, ``drawsphere``, ``drawcylinder``, ``drawpoint``, ``drawpoints``: :mod:`sphcli.gencase.draw_prims`.
 * ``drawbox``: ``<boxfill>`` ``solid`` | ``all`` | a ``|`` list of faces (bottom top left right front back:
   z-min z-max x-min x-max y-min y-max); ``<point/>`` and ``<size/>`` or ``<endpoint/>``; ``<layers vdp="0,1,2"/>``.
 * ``fillbox x y z`` (the seed) with ``<modefill>void</modefill>``, ``<point/>`` and ``<size/>``/``<endpoint/>``.
@@ -55,7 +63,7 @@ from typing import Callable
 
 import numpy as np
 
-from sphcli.errors import NotSupportedError
+from sphcli.errors import NotSupportedError, UserError
 from sphcli.casedef.geometry import Canvas
 from sphcli.casedef.mk import MkConfig
 from sphcli.casedef.xmlutil import Ctx, children, nearest
@@ -71,11 +79,13 @@ NOT_SUPPORTED = {
     "drawbeach", "drawcylinder", "drawsphere", "drawellipsoid", "drawcone", "drawextrude", "drawpolygon",
     "drawfilestl", "drawfileply", "drawfilevtk", "drawfilecsv", "drawfilexyz",
     "fillpoint", "fillfigure", "fillcylinder", "fillsphere",
-    "move", "rotate", "rotateline", "scale", "matrixreset", "matrixpush", "matrixpop",
-    "setactive", "setnormalinvert", "setnormaltrace", "setfrdrawmode", "resetdraw", "shapeout", "runlist",
-    "redrawnear", "setdrawnear",
+    "rotateline", "scale", "matrixpush", "matrixpop",
+    "setactive", "setnormalinvert", "setnormaltrace", "setfrdrawmode", "resetdraw", "runlist",
+    "redrawnear", "setdrawnear", "redraw", "drawbathymetry", "fillvoidpoint", "setmknextbound", "list",
+    "matrixstore", "matrixrestore",
 }
-PLUGIN_MODULES: list[str] = ["sphcli.gencase.draw_mesh"]     # drawfilestl / drawfileply / drawfilevtk
+PLUGIN_MODULES: list[str] = ["sphcli.gencase.draw_mesh",    # drawfilestl / drawfileply / drawfilevtk
+                              "sphcli.gencase.draw_prims"]   # drawprism / drawsphere / drawcylinder / drawpoint(s)
 
 # box faces by their boxfill name: (axis, side), side 0 the low end of the axis, 1 the high end
 FACES = {"bottom": (2, 0), "top": (2, 1), "left": (0, 0), "right": (0, 1), "front": (1, 0), "back": (1, 1)}
@@ -90,6 +100,16 @@ def register(name: str):
     return deco
 
 
+class Paints(list):
+    """The paints of the mainlist (one dict each: line, tag, mk, keys, shape), in order; ``shapeouts`` holds the
+    ``<shapeout>`` requests, each (element line, file name, the shapes to write, the shape modes), which
+    :func:`sphcli.gencase.build.gencase` writes with the other files (they travel with ``CaseDef.draw_shapes``)."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.shapeouts: list = []
+
+
 @dataclass
 class DrawState:
     ctx: Ctx
@@ -101,11 +121,38 @@ class DrawState:
     shapemode: str = ""
     log: list = field(default_factory=list)   # (line, command, nodes painted)
     warnings: list = field(default_factory=list)  # 'warning: ...' lines for sph gencase to print
-    shapes: list = field(default_factory=list)  # one dict per paint: line, tag, mk, keys, shape (for mDBC normals)
+    shapes: list = None                   # Paints: one dict per paint (line, tag, mk, keys, shape), + shapeouts
+    matrix: np.ndarray = None             # 4 x 4 affine transformation of later draw commands (move, rotate)
+    shapeout_from: int = 0                # first paint the next <shapeout> writes (after a reset="true")
 
     def __post_init__(self):
         if self.canvas is None:
             self.canvas = Canvas(self.lattice)
+        if self.shapes is None:
+            self.shapes = Paints()
+        if self.matrix is None:
+            self.matrix = np.eye(4)
+        # reading the file leniently (TinyXML-only defects) is said once, with the case's other warnings
+        self.warnings = list(getattr(self.ctx, "warnings", [])) + self.warnings
+
+    @property
+    def transformed(self) -> bool:
+        return not np.array_equal(self.matrix, np.eye(4))
+
+    def apply(self, pts) -> np.ndarray:
+        """Points (n, 3) through the current transformation (``move`` / ``rotate``)."""
+        p = np.asarray(pts, dtype=float).reshape(-1, 3)
+        if not self.transformed:
+            return p
+        return p @ self.matrix[:3, :3].T + self.matrix[:3, 3]
+
+    def translation_only(self, elem) -> np.ndarray:
+        """The current translation; a rotation is refused by name for commands that draw on lattice planes."""
+        if not np.array_equal(self.matrix[:3, :3], np.eye(3)):
+            raise self.ctx.error(elem, f"<{elem.tag}> after a <rotate> is not supported yet (boxes are drawn on "
+                                       f"lattice planes): draw it before the <rotate> or after <matrixreset/>",
+                                 NotSupportedError)
+        return self.matrix[:3, 3].copy()
 
     def paint(self, elem, keys: np.ndarray, shape: dict | None = None) -> int:
         """Paint ``keys`` with the current mk. ``shape`` (optional) describes the drawn geometry, e.g.
@@ -121,15 +168,26 @@ class DrawState:
         return n
 
 
-def run_mainlist(mainlist, state: DrawState) -> None:
+def run_mainlist(mainlist, state: DrawState | None, *, collect=None, names_only: bool = False,
+                 ctx: Ctx | None = None) -> None:
+    """Run the commands in document order. With ``collect`` (``sph gencase --check``), a command's error is handed
+    to it and the next commands still run; ``names_only`` (no lattice to draw on: the definition is wrong) only
+    checks that every command is one we run."""
+    ctx = state.ctx if state is not None else ctx
     known = set(HANDLERS) | NOT_SUPPORTED
     for elem in children(mainlist):
-        fn = HANDLERS.get(elem.tag)
-        if fn is None:
-            if elem.tag in NOT_SUPPORTED:
-                raise state.ctx.error(elem, f"{elem.tag} is not supported yet", NotSupportedError)
-            raise state.ctx.error(elem, f"unknown element <{elem.tag}> in <mainlist>{nearest(elem.tag, known)}")
-        fn(elem, state)
+        try:
+            fn = HANDLERS.get(elem.tag)
+            if fn is None:
+                if elem.tag in NOT_SUPPORTED:
+                    raise ctx.error(elem, f"{elem.tag} is not supported yet", NotSupportedError)
+                raise ctx.error(elem, f"unknown element <{elem.tag}> in <mainlist>{nearest(elem.tag, known)}")
+            if not names_only:
+                fn(elem, state)
+        except UserError as exc:
+            if collect is None:
+                raise
+            collect(exc)
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -167,10 +225,75 @@ def _setdrawmode(elem, state: DrawState):
     state.drawmode = mode
 
 
+SHAPEMODES = {"actual": "actual", "real": "actual", "dp": "dp", "bound": "bound"}
+
+
 @register("setshapemode")
 def _setshapemode(elem, state: DrawState):
-    # Only used by shapeout (shape files for mDBC normals), which is not supported yet: accepted, no effect.
-    state.shapemode = (elem.text or elem.get("mode") or "").strip()
+    """What ``shapeout`` writes: a ``|`` list of actual (or real), dp, bound."""
+    text = (elem.text or elem.get("mode") or "").strip()
+    modes = [t.strip().lower() for t in text.split("|") if t.strip()]
+    for m in modes:
+        if m not in SHAPEMODES:
+            raise state.ctx.error(elem, f"shape mode {m!r} is not one of {', '.join(SHAPEMODES)}"
+                                        f"{nearest(m, SHAPEMODES)}")
+    state.shapemode = "|".join(dict.fromkeys(SHAPEMODES[m] for m in modes))
+
+
+@register("shapeout")
+def _shapeout(elem, state: DrawState):
+    """Queue the shapes drawn so far (since the last ``reset="true"``) for ``<Case>_FILE_Actual.vtk``."""
+    state.ctx.check_children(elem, set())
+    name = (elem.get("file") or "").strip()
+    if any(c in name for c in "/\\:"):
+        raise state.ctx.error(elem, f"file=\"{name}\" must be a plain name (the file is written as "
+                                    f"<Case>_{{file}}_Actual.vtk in the output folder)")
+    reset = state.ctx.bool_attr(elem, "reset", False)
+    shapes = [p for p in state.shapes[state.shapeout_from:] if p.get("shape") is not None and p["mk"]]
+    modes = [m for m in (state.shapemode or "actual").split("|") if m]
+    other = [m for m in modes if m != "actual"]
+    if other:
+        state.warnings.append(f"warning: {state.ctx.file}:{elem.sourceline} <shapeout>: shape mode "
+                              f"{' and '.join(other)} (<setshapemode>) is not written yet: only the actual shapes, "
+                              f"<Case>_{name}_Actual.vtk")
+    state.shapes.shapeouts.append((elem.sourceline, name, shapes, modes))
+    if reset:
+        state.shapeout_from = len(state.shapes)
+
+
+def _axis_rotation(axis, deg: float) -> np.ndarray:
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    t = np.radians(deg)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + np.sin(t) * k + (1 - np.cos(t)) * (k @ k)
+
+
+@register("move")
+def _move(elem, state: DrawState):
+    state.ctx.check_children(elem, set())
+    m = np.eye(4)
+    m[:3, 3] = state.ctx.point(elem)
+    state.matrix = state.matrix @ m
+
+
+@register("rotate")
+def _rotate(elem, state: DrawState):
+    ctx = state.ctx
+    ctx.check_children(elem, set())
+    ang = ctx.float_attr(elem, "ang", required=True)
+    axis = ctx.point(elem)
+    if not any(axis):
+        raise ctx.error(elem, "the rotation axis (x, y, z) is zero; give e.g. x=\"0\" y=\"1\" z=\"0\"")
+    m = np.eye(4)
+    m[:3, :3] = _axis_rotation(axis, ang)
+    state.matrix = state.matrix @ m
+
+
+@register("matrixreset")
+def _matrixreset(elem, state: DrawState):
+    state.ctx.check_children(elem, set())
+    state.matrix = np.eye(4)
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -185,6 +308,9 @@ def _box_corners(elem, state: DrawState):
         raise ctx.error(elem, f"<{elem.tag}> needs exactly one of <size> and <endpoint>")
     p0 = np.array(ctx.point(p))
     p1 = p0 + np.array(ctx.point(s)) if s is not None else np.array(ctx.point(e))
+    if state.transformed:
+        t = state.translation_only(elem)
+        p0, p1 = p0 + t, p1 + t
     return np.minimum(p0, p1), np.maximum(p0, p1)
 
 
@@ -292,6 +418,19 @@ def _check_budget(elem, state: DrawState, n: int) -> None:
         raise state.ctx.error(elem, exc.message) from None
 
 
+def _interior(lat: Lattice, axis: int, vmin: float, vmax: float, rng):
+    """The index range of ``rng`` without the nodes on the box's faces (the planes of vmin and vmax); a 2D case's y
+    is its plane, not a face."""
+    if lat.data2d and axis == 1:
+        return rng
+    a, b = rng
+    if lat.plane_index(axis, vmin) == a:
+        a += 1
+    if lat.plane_index(axis, vmax) == b:
+        b -= 1
+    return a, b
+
+
 @register("drawbox")
 def _drawbox(elem, state: DrawState):
     ctx, lat = state.ctx, state.lattice
@@ -299,7 +438,8 @@ def _drawbox(elem, state: DrawState):
     lo, hi = _box_corners(elem, state)
     fill = _parse_boxfill(elem, state)
     if fill == "solid" and state.drawmode in ("face", "wire"):
-        fill = list(FACES)
+        # a 2D case's plane is not a face: a 5 x 5 box in face mode is its 16-node outline (GenCase 5.0)
+        fill = [f for f in FACES if not (lat.data2d and FACES[f][0] == 1)]
     parts = []
     layers = _parse_layers(elem, state)
     grow = max(max(layers), 0.0) * lat.dp
@@ -310,7 +450,10 @@ def _drawbox(elem, state: DrawState):
         if np.any(ghi < glo - 1e-12):
             continue                      # an inward layer thicker than the box: nothing left
         if fill == "solid":
-            parts.append(lat.block_keys([lat.index_range(a, glo[a], ghi[a]) for a in range(3)]))
+            ranges = [lat.index_range(a, glo[a], ghi[a]) for a in range(3)]
+            if state.drawmode == "solid":     # GenCase's solid mode: the nodes strictly inside, no face
+                ranges = [_interior(lat, a, glo[a], ghi[a], r) for a, r in enumerate(ranges)]
+            parts.append(lat.block_keys(ranges))
             continue
         for f in fill:
             axis, side = FACES[f]
@@ -336,6 +479,8 @@ def _fillbox(elem, state: DrawState):
         raise ctx.error(mf, f"modefill {mode!r} is not supported yet (only void)", NotSupportedError)
     seed = ctx.point(elem)
     lo, hi = _box_corners(elem, state)
+    if state.transformed:
+        seed = tuple(np.asarray(seed) + state.translation_only(elem))
     ranges = [lat.index_range(a, lo[a], hi[a]) for a in range(3)]
     sijk = lat.node_index(seed)
     inside = all(ranges[a][0] <= sijk[a] <= ranges[a][1] for a in range(3))

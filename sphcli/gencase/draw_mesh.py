@@ -28,7 +28,6 @@ normals).
 """
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 
 from sphcli.errors import NotSupportedError
@@ -99,8 +98,8 @@ def _drawfile(elem, state, kind: str):
                              line=elem.sourceline)
     except GeometryError as exc:
         raise _rewrap(ctx, elem, exc) from None
-    for w in sel.warnings:
-        warnings.warn(f"{ctx.file}:{elem.sourceline} <{elem.tag}>: {w}", stacklevel=2)
+    for w in sel.warnings:      # with the case's other warnings: sph gencase prints them, --check lists them
+        state.warnings.append(f"warning: {ctx.file}:{elem.sourceline} <{elem.tag}>: {w}")
     keys = lat.ijk_keys(sel.ijk)
     state.paint(elem, keys, shape={"kind": "mesh", "geom": geom, "filled": bool(sel.filled), "layers": layers,
                                    "file": geom.path})

@@ -178,6 +178,9 @@ def load_geometry(path, *, base_dir=None, polyselec=None) -> Geometry:
                                 ".vtp .vtu)", file=name)
     except GeometryError:
         raise
+    except SystemExit:          # meshio calls sys.exit(1) on what it cannot read (binary legacy POLYDATA)
+        raise GeometryError(f"cannot read geometry file {name}: its VTK flavour is not readable here (binary legacy "
+                            f"POLYDATA?); save it as ASCII legacy VTK, .vtp or .stl", file=name) from None
     except Exception as exc:    # parsers raise anything: report it as the user's file problem
         raise GeometryError(f"cannot read geometry file {name}: {type(exc).__name__}: {exc}", file=name) from None
     geom.path = name
@@ -281,8 +284,12 @@ def _load_legacy_vtk(p: Path, polyselec) -> Geometry | None:
 
 
 def _load_meshio(p: Path, polyselec) -> Geometry:
+    import contextlib
+    import io
+
     import meshio
-    m = meshio.read(str(p))
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        m = meshio.read(str(p))     # meshio prints its own words before failing: ours name the file and element
     sel = None if polyselec is None else {s.lower() for s in polyselec}
     tris, segs = [], []
     for block in m.cells:

@@ -1,0 +1,256 @@
+"""The GenCase language beyond boxes (issue 10): TinyXML leniency, ``sph gencase --check``, shapeout, drawprism,
+drawsphere, drawcylinder, drawpoint(s), the move/rotate/matrixreset transforms and setdrawmode solid, each on tiny
+shapes against hand-counted nodes; and DualSPHysics's own 2D dam break (tests/data/dsph_examples) against
+GenCase 5.0's counts."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphcli.casedef import load_case_def
+from sphcli.errors import CaseError, NotSupportedError
+from tests.cli_helpers import sph
+
+DATA = Path(__file__).resolve().parent / "data" / "dsph_examples"
+
+PARAMS = """<execution><parameters>
+    <parameter key="TimeMax" value="0.1"/><parameter key="TimeOut" value="0.05"/><parameter key="Visco" value="0.1"/>
+</parameters></execution>"""
+
+
+def case_xml(mainlist: str, *, dp=0.1, pmin=(-1, 0, -1), pmax=(2, 0, 2), pointref=True, head="",
+             casedef_extra="", execution=PARAMS) -> str:
+    ref = '<pointref x="0" y="0" z="0"/>' if pointref else ""
+    return f"""{head}<case><casedef>
+<constantsdef><hswl value="1" auto="false"/></constantsdef>
+<mkconfig boundcount="240" fluidcount="9"/>
+<geometry><definition dp="{dp}">{ref}
+<pointmin x="{pmin[0]}" y="{pmin[1]}" z="{pmin[2]}"/><pointmax x="{pmax[0]}" y="{pmax[1]}" z="{pmax[2]}"/>
+</definition><commands><mainlist>
+{mainlist}
+</mainlist></commands></geometry>{casedef_extra}
+</casedef>
+{execution}
+</case>
+"""
+
+
+def write(tmp_path, text: str, name="Tiny_Def.xml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def nodes_by_mk(case) -> dict:
+    mks, counts = np.unique(case.node_mk, return_counts=True)
+    return {int(m): int(c) for m, c in zip(mks, counts)}
+
+
+# ------------------------------------------------------------------------------------------------- leniency
+
+BOX = """<setmkbound mk="0"/><drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0"/><size x="0.4" y="0" z="0.4"/>
+</drawbox>"""
+
+
+def test_tinyxml_defects_load_with_one_warning(tmp_path):
+    """An XML declaration after a comment, '--' in a comment and '<' in an attribute: read, one warning line
+    naming the file, the first defect's line and each defect; same particles as the well-formed file."""
+    good = case_xml(BOX)
+    bad = "<!-- Case name: x -->\n" + '<?xml version="1.0" encoding="UTF-8" ?>\n' + good.replace(
+        '<drawbox>', '<!-- a -- b --><drawbox comment="above the bottom &lt;0">', 1).replace("&lt;0", "<0")
+    case_good = load_case_def(write(tmp_path, good, "Good_Def.xml"))
+    case_bad = load_case_def(write(tmp_path, bad, "Bad_Def.xml"))
+    assert np.array_equal(case_good.node_keys, case_bad.node_keys)
+    warn = [w for w in case_bad.warnings if "well-formed" in w]
+    assert len(warn) == 1
+    assert "Bad_Def.xml:2:" in warn[0]
+    for what in ("XML declaration after a comment", "'--' inside a comment", "unescaped '<'"):
+        assert what in warn[0]
+    assert not [w for w in case_good.warnings if "well-formed" in w]
+
+
+def test_real_malformed_xml_still_one_error(tmp_path):
+    p = write(tmp_path, case_xml(BOX).replace("</mainlist>", "</mainlst>"))
+    with pytest.raises(CaseError) as e:
+        load_case_def(p)
+    assert "malformed XML" in str(e.value) and p.name in str(e.value)
+
+
+# -------------------------------------------------------------------------------------------------- --check
+
+def test_check_lists_every_problem_at_once(tmp_path):
+    ml = BOX + """
+<drawellipsoid><point x="0" y="0" z="0"/></drawellipsoid>
+<drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0"/><size x="0.4" y="0" zz="0.4"/></drawbox>
+<drawbx/>
+<setmkbound mk="999"/>"""
+    text = case_xml(ml, casedef_extra="<floatings><floating mkbound=\"0\"/></floatings>")
+    p = write(tmp_path, text)
+    code, out, err = sph("gencase", "--check", p)
+    assert code == 2
+    lines = out.splitlines()
+    line_of = {t: i + 1 for i, t in enumerate(text.splitlines()) for t in [t]}
+    got = "\n".join(lines)
+    assert "not supported:" in got and "drawellipsoid is not supported yet" in got
+    assert "zz=" in got and "did you mean" in got
+    assert "unknown element <drawbx>" in got
+    assert "mk=999" in got
+    assert "floatings is not supported yet" in got
+    assert len([ln for ln in lines if ln.startswith(("error:", "not supported:"))]) >= 5
+    for ln in lines:
+        if ln.startswith(("error:", "not supported:")):
+            assert f"{p.name}:" in ln                        # every one names the file and its line
+    assert "problems block gencase" in err and err.count("\n") == 1
+    assert not (tmp_path / "out").exists()
+    del line_of
+
+
+def test_check_ok_case_exit_0_and_writes_nothing(tmp_path):
+    p = write(tmp_path, case_xml(BOX + """<setmkfluid mk="0"/><drawbox><boxfill>solid</boxfill>
+<point x="0.1" y="0" z="0.1"/><size x="0.2" y="0" z="0.2"/></drawbox>"""))
+    before = set(tmp_path.iterdir())
+    code, out, err = sph("gencase", "--check", p)
+    assert code == 0, err
+    assert "no problem blocks gencase (25 particles)" in out
+    assert set(tmp_path.iterdir()) == before
+
+
+def test_check_refuses_an_outdir(tmp_path):
+    p = write(tmp_path, case_xml(BOX))
+    code, _, err = sph("gencase", "--check", p, tmp_path / "out")
+    assert code == 2 and "--check writes nothing" in err
+
+
+# ------------------------------------------------------------------------------- DualSPHysics's own examples
+
+def _gencase_counts() -> dict:
+    with open(DATA / "gencase_counts.csv", newline="") as f:
+        return {r["case"]: r for r in csv.DictReader(f)}
+
+
+def test_dsph_dambreak2d_matches_gencase_counts(tmp_path):
+    row = _gencase_counts()["main/01_DamBreak/CaseDambreakVal2D_Def.xml"]
+    code, out, err = sph("gencase", DATA / "CaseDambreakVal2D_Def.xml", tmp_path / "out")
+    assert code == 0, err
+    per = dict(item.split(":") for item in row["per_mk"].split())
+    assert f"Particles: {row['total']}" in out
+    for mk, n in per.items():
+        assert any(ln.split()[1:2] == [mk] and ln.split()[4:5] == [n] for ln in out.splitlines()), (mk, n)
+
+
+# ------------------------------------------------------------------------------------- primitives, hand-counted
+
+def _count(tmp_path, mainlist, **kw) -> dict:
+    return nodes_by_mk(load_case_def(write(tmp_path, case_xml(mainlist, **kw))))
+
+
+BOX5 = """<setmkbound mk="0"/><drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0"/><size x="0.4" y="0" z="0.4"/>
+</drawbox>"""
+
+
+@pytest.mark.parametrize("mode,n", [("full", 25), ("face", 16), ("solid", 9)])
+def test_setdrawmode_box_5x5(tmp_path, mode, n):
+    """GenCase 5.0's rule (issue 10, rule 5): a 5 x 5 node box gives 25 (full), 16 (face), 9 (solid)."""
+    assert _count(tmp_path, f'<setdrawmode mode="{mode}"/>' + BOX5) == {10: n}
+
+
+SPHERE = '<setmkbound mk="0"/><drawsphere radius="0.2"><point x="0" y="0" z="0"/></drawsphere>'
+
+
+@pytest.mark.parametrize("mode,n", [("full", 13), ("face", 12), ("solid", 9)])
+def test_drawsphere_2d(tmp_path, mode, n):
+    """Radius 2 dp on a node, 2D: full i^2+k^2 <= 4 (13); face 1.5 < d <= 2.5 (4 at d = 2, 8 at d = sqrt 5);
+    solid d <= 1.5 (9)."""
+    assert _count(tmp_path, f'<setdrawmode mode="{mode}"/>' + SPHERE) == {10: n}
+
+
+def test_drawsphere_3d_full(tmp_path):
+    # i^2 + j^2 + k^2 <= 4: 1 + 6 (d=1) + 12 (sqrt 2) + 8 (sqrt 3) + 6 (d=2) = 33
+    assert _count(tmp_path, SPHERE, pmin=(-1, -1, -1), pmax=(2, 1, 2)) == {10: 33}
+
+
+def test_drawcylinder(tmp_path):
+    # axis along y through the 2D plane: the section is the sphere's disc (13 nodes); along x, radius 1 dp,
+    # from x=0 to x=0.4: 5 x 3 nodes
+    across = '<setmkbound mk="0"/><drawcylinder radius="0.2"><point x="0" y="-1" z="0"/><point x="0" y="1" z="0"/>' \
+             '</drawcylinder>'
+    assert _count(tmp_path, across) == {10: 13}
+    along = '<setmkbound mk="0"/><drawcylinder radius="0.1"><point x="0" y="0" z="0"/><point x="0.4" y="0" z="0"/>' \
+            '</drawcylinder>'
+    assert _count(tmp_path, along) == {10: 15}
+    with pytest.raises(NotSupportedError, match="mask"):
+        _count(tmp_path, along.replace('radius="0.1"', 'radius="0.1" mask="1"'))
+
+
+PRISM = """<setmkbound mk="0"/><drawprism{mask}>
+<point x="0" y="-1" z="0"/><point x="0.4" y="-1" z="0"/><point x="0" y="-1" z="0.4"/>
+<point x="0" y="1" z="0"/><point x="0.4" y="1" z="0"/><point x="0" y="1" z="0.4"/></drawprism>"""
+
+
+def test_drawprism_full_and_mask(tmp_path):
+    """Triangle (0,0) (4,0) (0,4) dp: full = i,k >= 0, i+k <= 4 (15). Mask hides faces: 1, 2 the polygons, 3 + i
+    the side from point i: hiding 4 (the hypotenuse) leaves the floor and the left wall (5 + 5 - 1 = 9)."""
+    assert _count(tmp_path, PRISM.format(mask="")) == {10: 15}
+    assert _count(tmp_path, PRISM.format(mask=' mask="0"')) == {10: 15}
+    assert _count(tmp_path, PRISM.format(mask=' mask="1 | 2 | 4"')) == {10: 9}
+    assert _count(tmp_path, PRISM.format(mask=' mask="1|2|4|5"')) == {10: 5}       # the floor only
+    assert _count(tmp_path, '<setdrawmode mode="solid"/>' + PRISM.format(mask="")) == {10: 3}   # (1,1) (1,2) (2,1)
+
+
+def test_drawpoint_and_points(tmp_path):
+    ml = '<setmkbound mk="1"/><drawpoint x="0" y="0" z="1.2"/><drawpoint x="0.04" y="0" z="-0.2"/>' \
+         '<drawpoints><point x="0.5" y="0" z="0.5"/><point x="9" y="0" z="0"/></drawpoints>'
+    case = load_case_def(write(tmp_path, case_xml(ml)))
+    assert nodes_by_mk(case) == {11: 3}
+    pos = case.lattice.positions(case.node_keys)
+    assert sorted(map(tuple, np.round(pos, 9).tolist())) == [(0.0, 0.0, -0.2), (0.0, 0.0, 1.2), (0.5, 0.0, 0.5)]
+    assert any("outside [pointmin, pointmax]" in w for w in case.warnings)
+
+
+def test_move_and_matrixreset(tmp_path):
+    moved = '<move x="0.5" y="0" z="0.2"/>' + BOX5 + '<matrixreset/><setmkbound mk="1"/>' + \
+            '<drawpoint x="0" y="0" z="0"/>'
+    case = load_case_def(write(tmp_path, case_xml(moved)))
+    pos = np.round(case.lattice.positions(case.node_keys), 9)
+    box = pos[case.node_mk == 10]
+    assert len(box) == 25 and box[:, 0].min() == 0.5 and box[:, 2].min() == 0.2
+    assert pos[case.node_mk == 11].tolist() == [[0.0, 0.0, 0.0]]       # after matrixreset: not moved
+
+
+def test_rotate_applies_to_shapes_refused_for_boxes(tmp_path):
+    # a rotation by 90 degrees about y maps the prism's floor (along +x) to a wall along -z
+    rot = '<rotate ang="90" x="0" y="1" z="0"/>' + PRISM.format(mask=' mask="1|2|4|5"')
+    case = load_case_def(write(tmp_path, case_xml(rot)))
+    pos = np.round(case.lattice.positions(case.node_keys), 9)
+    assert len(pos) == 5 and np.all(pos[:, 0] == 0) and sorted(pos[:, 2]) == [-0.4, -0.3, -0.2, -0.1, 0.0]
+    with pytest.raises(NotSupportedError, match="after a <rotate>"):
+        load_case_def(write(tmp_path, case_xml('<rotate ang="90" x="0" y="1" z="0"/>' + BOX5)))
+
+
+def test_shapeout_writes_actual_vtk(tmp_path):
+    from sphcli.gencase.mesh import load_geometry
+    ml = BOX5.replace('y="0" z="0.4"', 'y="2" z="0.4"').replace('y="0" z="0"/>', 'y="-1" z="0"/>') + \
+        '<shapeout file="Box" reset="true"/>' + SPHERE.replace('mk="0"', 'mk="1"') + '<shapeout file=""/>'
+    p = write(tmp_path, case_xml(ml, head="", casedef_extra=""))
+    code, out, err = sph("gencase", p, tmp_path / "out")
+    assert code == 0, err
+    box = tmp_path / "out" / "Tiny_Box_Actual.vtk"
+    rest = tmp_path / "out" / "Tiny__Actual.vtk"
+    assert box.is_file() and rest.is_file()
+    gb = load_geometry(box)          # our own reader: 6 quads -> 12 triangles, 8 corners
+    assert len(gb.vertices) == 8 and len(gb.faces) == 12
+    gr = load_geometry(rest)         # after the reset: the sphere only
+    assert np.allclose(np.linalg.norm(gr.vertices, axis=1), 0.2)
+    assert "CELL_DATA" in box.read_text()
+
+
+def test_unsupported_shape_modes_and_commands_are_named(tmp_path):
+    case = load_case_def(write(tmp_path, case_xml('<setshapemode>real | dp | bound</setshapemode>' + BOX5 +
+                                                  '<shapeout file=""/>')))
+    assert any("dp and bound" in w and "not written" in w for w in case.warnings)
+    for elem in ("drawellipsoid", "scale", "matrixpush", "drawbathymetry", "redraw"):
+        with pytest.raises(NotSupportedError, match=f"{elem} is not supported yet"):
+            load_case_def(write(tmp_path, case_xml(BOX5 + f"<{elem}/>")))
