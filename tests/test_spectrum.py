@@ -134,3 +134,42 @@ def test_seastate_command(tmp_path, sph_main):
     tab = read_table(tmp_path / "ss.csv")
     assert np.all(np.abs(tab["hm0"] / 0.1 - 1) < 0.04) and np.all(np.abs(tab["tp"] / 1.5 - 1) < 0.06)
     assert (tmp_path / "ss.png").stat().st_size > 1000
+
+
+# ---------------------------------------------------------------------------------------------- focused groups
+def test_focused_group_crests_at_the_focus():
+    from solver.waves.spectrum import FocusedMotion
+    m = FocusedMotion(0.1, 1.8, 0.66, xf=7.5, nwaves=1000, fpretime=1.0, ramptime=2.0, fmovtime=30.0, fmovramp=2.0,
+                      waves=64)
+    assert m.crest == pytest.approx(math.sqrt(2 * 0.1 ** 2 / 16 * math.log(1000)), rel=1e-12)
+    assert m.amp.sum() == pytest.approx(m.crest, rel=1e-12)                 # the linear sum at the focus
+    assert m.target_elevation(7.5, m.t_focus) == pytest.approx(m.crest, rel=1e-9)
+    ts = np.linspace(5.0, 25.0, 2001)
+    assert ts[np.argmax([m.target_elevation(7.5, t) for t in ts])] == pytest.approx(m.t_focus, abs=0.011)
+    xs = np.linspace(5.0, 10.0, 501)
+    assert xs[np.argmax([m.target_elevation(x, m.t_focus) for x in xs])] == pytest.approx(7.5, abs=0.011)
+    # the paddle rests before the start and after fmovtime, and its velocity is the derivative of its displacement
+    assert m.displacement(30.0) == pytest.approx(0.0, abs=1e-15) and m.velocity(31.0) == 0.0
+    tt = np.linspace(0.0, 30.0, 30001)
+    x = np.array([m.displacement(t) for t in tt])
+    v = np.array([m.velocity(t) for t in tt])
+    assert np.abs(np.gradient(x, tt) - v)[3:-3].max() < 2e-3 * np.abs(v).max()
+
+
+def test_focused_case(tmp_path):
+    text = PISTON_CASE.read_text()
+    a, b = text.index("<piston>"), text.index("</piston>") + len("</piston>")
+
+    def case(extra):
+        src = tmp_path / "Foc_Def.xml"
+        src.write_text(text[:a] + '<piston_focused><mkbound value="1" /><depth value="0.5" /><waveheight value="0.1" />'
+                       f'<waveperiod value="1.5" /><xf value="3" />{extra}</piston_focused>' + text[b:])
+        return src
+    (p,) = load_case_def(case("")).wavepaddles.pistons
+    assert (p.discretization, p.waves, p.fphase, p.nwaves, p.fpretime, p.fmovtime) == ("regular", 128, 0.0, 1000,
+                                                                                       5.0, 0.0)
+    assert "focus at x = 3 m" in p.describe()
+    with pytest.raises(NotSupportedError, match="maxwaveh time"):
+        load_case_def(case('<maxwaveh time="10" />'))
+    with pytest.raises(CaseError, match="xf"):
+        load_case_def(case('<xf value="2" />'))

@@ -85,7 +85,7 @@ class SpectrumMotion:
 
     def __init__(self, Hs, Tp, depth, spectrum="jonswap", gamma=3.3, waves=50, discretization="stretched",
                  seed=0, serieini=0.0, autofit=False, ramptime=0.0, start=0.0, duration=0.0,
-                 direction=(1.0, 0.0, 0.0), gainstroke=1.0, g=theory.G):
+                 direction=(1.0, 0.0, 0.0), gainstroke=1.0, g=theory.G, end_time=0.0, end_ramp=0.0):
         if spectrum not in SPECTRA:
             raise ValueError(f"spectrum must be one of {', '.join(SPECTRA)}, not {spectrum!r}")
         if not (Hs > 0 and Tp > 0 and depth > 0):
@@ -101,6 +101,10 @@ class SpectrumMotion:
         self.stroke_amp = gainstroke * self.amp / theory.piston_transfer(self.k * depth)
         self.start, self.ramptime = float(start), float(ramptime)
         self.t_end = self.start + duration if duration > 0 else math.inf
+        # an end ramp (focused waves' fmovtime/fmovramp): the signal goes back to 0 by end_time, then rests
+        self.end_time, self.end_ramp = float(end_time), float(end_ramp)
+        if self.end_time > 0:
+            self.t_end = min(self.t_end, self.end_time)
         self.serieini = float(serieini)
         if autofit:
             ts = self.serieini + np.linspace(0.0, self.Tp, 2001)
@@ -114,11 +118,26 @@ class SpectrumMotion:
     def _local(self, t):
         return min(float(t), self.t_end) - self.start
 
+    def _end_factor(self, t):
+        """(factor, its derivative) of the end ramp: 1 until end_time - end_ramp, half-cosine to 0 at end_time."""
+        if self.end_time <= 0:
+            return 1.0, 0.0
+        t = min(float(t), self.end_time)
+        if self.end_ramp <= 0:
+            return (1.0, 0.0) if t < self.end_time else (0.0, 0.0)
+        u = (t - (self.end_time - self.end_ramp)) / self.end_ramp
+        if u <= 0:
+            return 1.0, 0.0
+        if u >= 1:
+            return 0.0, 0.0
+        return 0.5 * (1.0 + math.cos(math.pi * u)), -0.5 * math.pi / self.end_ramp * math.sin(math.pi * u)
+
     def displacement(self, t) -> float:
         s = self._local(t)
         if s <= 0:
             return 0.0
         r, _, _ = ramp_factor(s, self.ramptime)
+        r = r * self._end_factor(t)[0]
         x, _ = self._series(s + self.serieini)
         x0, _ = self._series(self.serieini)
         # without a ramp the series need not start at 0: offset so the paddle starts where it is drawn
@@ -129,6 +148,8 @@ class SpectrumMotion:
         if s <= 0 or float(t) >= self.t_end:
             return 0.0
         r, dr, _ = ramp_factor(s, self.ramptime)
+        e, de = self._end_factor(t)
+        r, dr = r * e, dr * e + r * de
         x, v = self._series(s + self.serieini)
         return float(dr * x[0] + r * v[0])
 
@@ -147,7 +168,46 @@ class SpectrumMotion:
             return 0.0
         r, _, _ = ramp_factor(s, self.ramptime)
         th = self.omega * (s + self.serieini) + self.phase - self.k * float(x)
+        # (the start ramp only: a group's end ramp acts after its waves have left the paddle)
         return float(r * (self.amp * np.cos(th)).sum())
 
     def density(self, f):
         return spectrum_density(f, self.Hs, self.Tp, self.gamma)
+
+
+class FocusedMotion(SpectrumMotion):
+    """A focused wave group from a piston, first order (DualSPHysics's ``<piston_focused>``): the spectrum's
+    components all crest together at ``xf`` (distance in front of the paddle's rest face) at the focus time t_f.
+
+    Amplitudes follow NewWave (Tromans et al. 1991): a_i = A S(f_i) df_i / sum_j S(f_j) df_j, so the linear crest
+    at the focus is A, the expected largest crest of ``nwaves`` waves of the sea state, A = sqrt(2 m0 ln nwaves)
+    (Rayleigh; DualSPHysics's ``maxwaveh nwaves``, default 1000: A = 0.93 Hs). Phases phi_i = fphase - omega_i t_f +
+    k_i xf put every component's crest (phase ``fphase``) at (xf, t_f). t_f = start + fpretime + xf / cg(f_max):
+    the slowest component, at the top of the frequency range, needs xf / cg to reach the focus (fpretime, default
+    5 s, is the extra lead time). The paddle's motion ramps in over ``ramptime`` and, with ``fmovtime`` > 0, back to
+    rest over the ``fmovramp`` seconds before fmovtime."""
+
+    def __init__(self, Hs, Tp, depth, xf, fphase_deg=0.0, nwaves=1000, fpretime=5.0, fmovtime=0.0, fmovramp=0.0,
+                 **kw):
+        kw.setdefault("discretization", "regular")
+        super().__init__(Hs, Tp, depth, end_time=fmovtime, end_ramp=fmovramp, **kw)
+        if not nwaves > 1:
+            raise ValueError("maxwaveh nwaves must be more than 1")
+        m0 = self.Hs ** 2 / 16.0
+        self.crest = math.sqrt(2.0 * m0 * math.log(nwaves))
+        w = self.density(self.f) * self.df
+        self.amp = self.crest * w / w.sum()
+        self.xf = float(xf)
+        cg_min = theory.group_velocity(1.0 / self.f[-1], depth, self.g)
+        self.t_focus = self.start + float(fpretime) + self.xf / cg_min
+        self.fphase = math.radians(fphase_deg)
+        # tau at the focus: t_f - start + serieini (serieini 0 for a focused group)
+        tau_f = self.t_focus - self.start + self.serieini
+        self.phase = self.fphase - self.omega * tau_f + self.k * self.xf
+        self.stroke_amp = kw.get("gainstroke", 1.0) * self.amp / theory.piston_transfer(self.k * depth)
+
+    def max_excursion(self) -> float:
+        """The largest |displacement| of the whole motion (sampled to the end of the paddle's motion or 3 t_f)."""
+        t1 = self.t_end if math.isfinite(self.t_end) else 3.0 * self.t_focus
+        ts = np.linspace(self.start, t1, 20001)
+        return float(max(abs(self.displacement(t)) for t in ts))

@@ -41,6 +41,7 @@ _FLAP_SETTINGS = {"mkbound", "start", "duration", "depth", "variabledraft", "wav
                   "gainstroke", "phase", "ramp"}
 _SPECTRUM_SETTINGS = {"mkbound", "waveorder", "start", "duration", "depth", "spectrum", "discretization",
                       "waveheight", "waveperiod", "peakcoef", "waves", "randomseed", "ramptime", "gainstroke"}
+_FOCUSED_SETTINGS = (_SPECTRUM_SETTINGS | {"xf", "fphase", "fpretime", "fmovtime", "fmovramp"})
 _SOLITARY_SETTINGS = ({"mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves"}
                       | {f"{k}{i}" for k in ("waveheight", "startcoef") for i in range(2, 11)})
 
@@ -133,6 +134,12 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     "piston_spectrum/pistondir": XYZ,
     "piston_spectrum/savemotion": {"time", "timedt", "xpos", "zpos"},
     "piston_spectrum/saveserie": {"timemin", "timemax", "timedt", "xpos"},
+    # wave paddles: focused groups (sphcli.casedef.wavepaddles)
+    "wavepaddles/piston_focused": set(),
+    **{f"piston_focused/{k}": VALUE for k in _FOCUSED_SETTINGS},
+    "piston_focused/pistondir": XYZ,
+    "piston_focused/maxwaveh": {"nwaves", "time"},
+    "piston_focused/savemotion": {"time", "timedt", "xpos", "zpos"},
     # damping zones (sphcli.casedef.damping)
     "special/damping": set(), "damping/dampingzone": set(),
     "dampingzone/limitmin": XYZ, "dampingzone/limitmax": XYZ, "dampingzone/overlimit": VALUE,

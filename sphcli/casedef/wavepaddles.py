@@ -38,7 +38,7 @@ from solver.waves.awas import AWASController
 from solver.waves.motion import MotionChain, MotionError, Segment
 from solver.waves.piston import PistonMotion
 from solver.waves.flap import FlapMotion
-from solver.waves.spectrum import DISCRETIZATIONS, SPECTRA, SpectrumMotion
+from solver.waves.spectrum import DISCRETIZATIONS, SPECTRA, FocusedMotion, SpectrumMotion
 from solver.waves.solitary import MCCOWAN, THEORIES, SolitaryMotion, solitary_warnings
 
 from sphcli.errors import CaseError, NotSupportedError
@@ -49,12 +49,15 @@ PISTON_KEYS = ("mkbound", "start", "duration", "depth", "pistondir", "waveorder"
                "gainstroke", "phase", "ramp", "savemotion", "awas_zsurf")
 AWAS_KEYS = ("startawas", "swl", "elevation", "gaugex", "gaugey", "gaugezmin", "gaugezmax", "gaugedp",
              "coefmasslimit", "savedata", "limitace", "correction")
-PADDLE_NOT_SUPPORTED = ("flap_spectrum", "piston_focused", "focused")
+PADDLE_NOT_SUPPORTED = ("flap_spectrum", "flap_focused", "focused")
 FLAP_KEYS = ("mkbound", "start", "duration", "depth", "variabledraft", "flapaxis0", "flapaxis1", "waveorder",
              "waveheight", "waveperiod", "gainstroke", "phase", "ramp", "savemotion")
 SPECTRUM_KEYS = ("mkbound", "waveorder", "start", "duration", "depth", "pistondir", "spectrum", "discretization",
                  "waveheight", "waveperiod", "peakcoef", "waves", "randomseed", "serieini", "ramptime", "gainstroke",
                  "savemotion", "saveserie")
+FOCUSED_KEYS = ("mkbound", "waveorder", "start", "duration", "depth", "pistondir", "spectrum", "discretization",
+                "waveheight", "waveperiod", "peakcoef", "waves", "randomseed", "ramptime", "gainstroke", "xf",
+                "fphase", "maxwaveh", "fpretime", "fmovtime", "fmovramp", "savemotion")
 SOLITARY_KEYS = ("mkbound", "theory", "start", "depth", "waveheight", "durationcoef", "waves", "pistondir",
                  "savemotion")
 G_DEFAULT = theory.G        # (SolitaryConfig has a field called theory)
@@ -256,6 +259,43 @@ class SpectrumConfig:
         if 1.86 * self.waveheight > 0.78 * self.depth:
             lines.append(f"  WARNING: Hmax ~ 1.86 Hs = {1.86 * self.waveheight:.3g} m exceeds the depth-limited "
                          f"breaking height 0.78 h = {0.78 * self.depth:.3g} m: the largest waves break")
+        return "\n".join(lines)
+
+
+@dataclass
+class FocusedConfig(SpectrumConfig):
+    """``<piston_focused>``: a focused wave group (first order, :class:`solver.waves.spectrum.FocusedMotion`).
+    DualSPHysics's defaults: discretization regular, waves 128, fphase 0 (degrees), maxwaveh nwaves 1000, fpretime
+    5 s, fmovtime 0 (no end), fmovramp 0; several <savemotion> allowed."""
+    xf: float = 0.0
+    fphase: float = 0.0
+    nwaves: int = 1000
+    fpretime: float = 5.0
+    fmovtime: float = 0.0
+    fmovramp: float = 0.0
+
+    def motion(self) -> FocusedMotion:
+        return FocusedMotion(self.waveheight, self.waveperiod, self.depth, self.xf, fphase_deg=self.fphase,
+                             nwaves=self.nwaves, fpretime=self.fpretime, fmovtime=self.fmovtime,
+                             fmovramp=self.fmovramp, spectrum=self.spectrum, gamma=self.peakcoef, waves=self.waves,
+                             discretization=self.discretization, seed=self.randomseed, ramptime=self.ramptime,
+                             start=self.start, duration=self.duration, direction=self.pistondir,
+                             gainstroke=self.gainstroke, g=self.gravity)
+
+    def describe(self) -> str:
+        m = self.motion()
+        f = theory.wave_facts(self.waveheight, self.waveperiod, self.depth, 1, self.gravity)
+        lines = [f"Wave paddle mkbound {self.mkbound}: focused wave group, order 1, {self.spectrum} spectrum"
+                 + (f" (peakcoef {self.peakcoef:g})" if self.spectrum == "jonswap" else ""),
+                 f"  Hs = {self.waveheight:g} m, Tp = {self.waveperiod:g} s, depth = {self.depth:g} m, Lp = "
+                 f"{f.L:.5g} m; {self.waves} components ({self.discretization}) {m.f[0]:.4g} .. {m.f[-1]:.4g} Hz",
+                 f"  focus at x = {self.xf:g} m in front of the paddle, t = {m.t_focus:.4g} s, phase "
+                 f"{self.fphase:g} deg; linear crest A = sqrt(2 m0 ln {self.nwaves}) = {m.crest:.4g} m (NewWave)",
+                 f"  paddle excursion up to {m.max_excursion():.4g} m, ramp {self.ramptime:g} s"
+                 + (f", motion ends at {self.fmovtime:g} s (ramp {self.fmovramp:g} s)" if self.fmovtime > 0 else "")]
+        if m.crest > 0.78 * self.depth / 1.5:
+            lines.append(f"  WARNING: the focused crest {m.crest:.3g} m is large for {self.depth:g} m of water: the "
+                         f"group may break before the focus")
         return "\n".join(lines)
 
 
@@ -477,17 +517,56 @@ def parse_flap(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> Fl
 
 def parse_piston_spectrum(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> SpectrumConfig:
     """One ``<piston_spectrum>`` -> :class:`SpectrumConfig` (first order; waveorder 2 is refused by name)."""
+    return SpectrumConfig(**_spectrum_settings(elem, ctx or Ctx(), gravity, SPECTRUM_KEYS, waves=50,
+                                               discretization="stretched"))
+
+
+def parse_piston_focused(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> FocusedConfig:
+    """One ``<piston_focused>`` -> :class:`FocusedConfig` (first order, :class:`solver.waves.spectrum.FocusedMotion`)."""
     ctx = ctx or Ctx()
+    kw = _spectrum_settings(elem, ctx, gravity, FOCUSED_KEYS, waves=128, discretization="regular")
+    kw.pop("serieini"), kw.pop("autofit"), kw.pop("saveserie")
+    xf, e_xf = ctx.setting(elem, "xf", required=True)
+    if not xf > 0:
+        raise ctx.error(e_xf, f"xf (the focus, metres in front of the paddle) must be positive, got {xf:g}")
+    fphase, _ = ctx.setting(elem, "fphase", default=0.0)
+    fpretime, e_pre = ctx.setting(elem, "fpretime", default=5.0)
+    fmovtime, e_mov = ctx.setting(elem, "fmovtime", default=0.0)
+    fmovramp, e_mr = ctx.setting(elem, "fmovramp", default=0.0)
+    for v, e, name in ((fpretime, e_pre, "fpretime"), (fmovtime, e_mov, "fmovtime"), (fmovramp, e_mr, "fmovramp")):
+        if v < 0:
+            raise ctx.error(e, f"{name} must not be negative, got {v:g}")
+    if fmovtime > 0 and fmovramp > fmovtime:
+        raise ctx.error(e_mr, f"fmovramp {fmovramp:g} s is longer than the motion (fmovtime {fmovtime:g} s)")
+    nwaves = 1000
+    mw = ctx.child(elem, "maxwaveh")
+    if mw is not None:
+        if mw.get("time") is not None:
+            raise ctx.error(mw, "<maxwaveh time=...> is not supported yet: give nwaves (the number of waves the "
+                                "largest crest is expected in)", NotSupportedError)
+        nwaves = ctx.int_attr(mw, "nwaves", 1000)
+        if nwaves < 2:
+            raise ctx.error(mw, f"maxwaveh nwaves must be 2 or more, got {nwaves}")
+    saves = [_attrs_of(e, ctx) for e in children(elem, "savemotion")]
+    kw["savemotion"] = saves or None
+    return FocusedConfig(xf=xf, fphase=fphase, nwaves=nwaves, fpretime=fpretime, fmovtime=fmovtime,
+                         fmovramp=fmovramp, **kw)
+
+
+def _spectrum_settings(elem, ctx: Ctx, gravity: float, keys, *, waves: int, discretization: str) -> dict:
+    """The settings <piston_spectrum> and <piston_focused> share, checked (DualSPHysics's defaults; their own
+    defaults for the number of components and the discretization)."""
     for c in children(elem):
-        if c.tag not in SPECTRUM_KEYS:
-            raise ctx.error(c, f"unknown element <{c.tag}> in <piston_spectrum>; expected one of "
-                               f"{', '.join(SPECTRUM_KEYS)}")
+        if c.tag not in keys:
+            raise ctx.error(c, f"unknown element <{c.tag}> in <{elem.tag}>; expected one of {', '.join(keys)}")
+    if keys is SPECTRUM_KEYS and len(children(elem, "savemotion")) > 1:
+        raise ctx.error(children(elem, "savemotion")[1], "<savemotion> given more than once")
     mkbound, e_mk = ctx.setting(elem, "mkbound", required=True, kind=int)
     if mkbound < 0:
         raise ctx.error(e_mk, "mkbound must not be negative")
     order, e_ord = ctx.setting(elem, "waveorder", default=1, kind=int)
     if order == 2:
-        raise ctx.error(e_ord, "waveorder 2 on a <piston_spectrum> is not supported yet: the second-order "
+        raise ctx.error(e_ord, f"waveorder 2 on a <{elem.tag}> is not supported yet: the second-order "
                                "(subharmonic) correction is not implemented; use waveorder 1", NotSupportedError)
     if order != 1:
         raise ctx.error(e_ord, f"waveorder must be 1 or 2, not {order}")
@@ -495,7 +574,7 @@ def parse_piston_spectrum(elem, ctx: Ctx | None = None, *, gravity: float = theo
     Hs, e_H = ctx.setting(elem, "waveheight", required=True)
     Tp, e_T = ctx.setting(elem, "waveperiod", required=True)
     gamma, e_g = ctx.setting(elem, "peakcoef", default=3.3)
-    nw, e_nw = ctx.setting(elem, "waves", default=50, kind=int)
+    nw, e_nw = ctx.setting(elem, "waves", default=waves, kind=int)
     seed, e_seed = ctx.setting(elem, "randomseed", default=0, kind=int)
     ramptime, e_ramp = ctx.setting(elem, "ramptime", default=0.0)
     start, e_start = ctx.setting(elem, "start", default=0.0)
@@ -544,21 +623,22 @@ def parse_piston_spectrum(elem, ctx: Ctx | None = None, *, gravity: float = theo
         pdir = tuple(float(c) / n for c in pdir)
     if not gravity > 0:
         raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
-    return SpectrumConfig(mkbound=mkbound, depth=depth, waveheight=Hs, waveperiod=Tp,
-                          spectrum=texts.get("spectrum", "jonswap"),
-                          discretization=texts.get("discretization", "stretched"), peakcoef=gamma, waves=nw,
-                          randomseed=seed, serieini=serieini, autofit=autofit, ramptime=ramptime, start=start,
-                          duration=duration, gainstroke=gain, pistondir=pdir,
-                          savemotion=_save_attrs(elem, ctx, "savemotion"), saveserie=_save_attrs(elem, ctx, "saveserie"),
-                          gravity=float(gravity), file=ctx.file, line=elem.sourceline)
+    return dict(mkbound=mkbound, depth=depth, waveheight=Hs, waveperiod=Tp, spectrum=texts.get("spectrum", "jonswap"),
+                discretization=texts.get("discretization", discretization), peakcoef=gamma, waves=nw,
+                randomseed=seed, serieini=serieini, autofit=autofit, ramptime=ramptime, start=start,
+                duration=duration, gainstroke=gain, pistondir=pdir, savemotion=_save_attrs(elem, ctx, "savemotion"),
+                saveserie=_save_attrs(elem, ctx, "saveserie"), gravity=float(gravity), file=ctx.file,
+                line=elem.sourceline)
+
+
+def _attrs_of(e, ctx: Ctx) -> dict:
+    return {k: ctx.number(e, k, v) for k, v in e.attrib.items()
+            if k not in ("comment", "units_comment", "cmt") and not k.startswith("_")}
 
 
 def _save_attrs(elem, ctx: Ctx, tag: str) -> dict | None:
     sm = children(elem, tag)
-    if not sm:
-        return None
-    return {k: ctx.number(sm[0], k, v) for k, v in sm[0].attrib.items()
-            if k not in ("comment", "units_comment", "cmt") and not k.startswith("_")}
+    return _attrs_of(sm[0], ctx) if sm else None
 
 
 def parse_piston_solitary(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> SolitaryConfig:
@@ -668,7 +748,7 @@ def parse_wavepaddles(elem, ctx: Ctx | None = None, *, gravity: float = theory.G
 #: ``max_excursion()``, which is all the run's motion coupling (:mod:`sphcli.run.motion`) uses. Registering a tag
 #: here is what makes it supported; the tags in PADDLE_NOT_SUPPORTED are refused by name.
 GENERATORS = {"piston": parse_piston, "flap": parse_flap, "piston_spectrum": parse_piston_spectrum,
-              "piston_solitary": parse_piston_solitary}
+              "piston_focused": parse_piston_focused, "piston_solitary": parse_piston_solitary}
 
 
 def check_paddles_move(paddles: WavePaddles, motion: "MotionDef") -> None:

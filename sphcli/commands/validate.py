@@ -120,11 +120,13 @@ def stiff_cmd(dp, outdir, threads):
 @click.option("--dp", "dps", multiple=True, type=float, help="particle spacings (default 0.02 0.01)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "solitary", "flap", "all"]),
+@click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "solitary", "flap", "spectrum",
+                                           "all"]),
               default="hl",
               show_default=True, help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; "
                                       "awas: wall + AWAS; damping: wall + damping zone, reflection; solitary: "
-                                      "piston_solitary height, celerity, tail; flap: flap vs piston H and L")
+                                      "piston_solitary height, celerity, tail; flap: flap vs piston H and L; spectrum: "
+                                      "JONSWAP Hm0, Tp, band energy")
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
@@ -158,6 +160,12 @@ def waves_cmd(dps, outdir, threads, check):
         rows = waves.flap_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
         report("flap", rows, ["paddle", "dp", "H_over_dp", "np", "wall", "H", "H_err", "L", "L_theory", "L_err",
                               "reflection", "ngauges"], waves.plot_hl, rows)
+    if check in ("spectrum", "all"):
+        res = waves.spectrum_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
+        report("spectrum", [dict(r, dp=res["dp"], np=res["np"], wall=res["wall"], Hs=res["Hs"], Tp_target=res["Tp"])
+                            for r in res["rows"]],
+               ["dp", "np", "wall", "x", "Hm0", "Hs", "Tp", "Tp_target", "Tm01", "Tm02", "H13", "Hmax", "n_waves"],
+               waves.plot_spectrum, res)
     if check in ("solitary", "all"):
         res = waves.solitary_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
         report("solitary", [dict(r, dp=res["dp"], np=res["np"], wall=res["wall"], c=res["c"], c_theory=res["c_theory"],

@@ -425,9 +425,12 @@ def write_paddle_series(cfg, pm, outdir, parameters) -> list[str]:
     DualSPHysics's theoretical orbital velocity, is not written, and that is said)."""
     lines = []
     outdir = Path(outdir)
-    for kind, spec in (("Motion", getattr(cfg, "savemotion", None)), ("Serie", getattr(cfg, "saveserie", None))):
-        if not spec:
-            continue
+    saves = getattr(cfg, "savemotion", None)
+    saves = [] if not saves else [saves] if isinstance(saves, dict) else list(saves)   # focused: several
+    jobs = [("Motion" if i == 0 else f"Motion_{i + 1}", "Motion", sp) for i, sp in enumerate(saves)]
+    if getattr(cfg, "saveserie", None):
+        jobs.append(("Serie", "Serie", cfg.saveserie))
+    for name, kind, spec in jobs:
         if kind == "Motion" and "periods" in spec and hasattr(cfg, "waveperiod"):
             T = float(cfg.waveperiod)
             steps = max(1, int(spec.get("periodsteps", 20)))
@@ -451,7 +454,7 @@ def write_paddle_series(cfg, pm, outdir, parameters) -> list[str]:
             if xpos is not None:
                 row.append(_target_eta(pm, float(xpos), float(t)))
             rows.append(";".join(f"{v:.9g}" for v in row))
-        path = outdir / f"WavePaddle_mkbound{cfg.mkbound}_{kind}.csv"
+        path = outdir / f"WavePaddle_mkbound{cfg.mkbound}_{name}.csv"
         atomic_write_text(path, ";".join(head) + "\n" + "\n".join(rows) + "\n")
         lines.append(f"wave paddle mkbound {cfg.mkbound}: <{'savemotion' if kind == 'Motion' else 'saveserie'}> "
                      f"wrote {path.name} ({len(rows)} rows)"

@@ -33,7 +33,8 @@ from lxml import etree
 from solver.waves import theory
 
 from sphcli.analysis.io import plt_figure, save_png
-from sphcli.analysis.waves import fit_wavenumber, harmonics, incident_reflected, standing_pattern, wave_energy
+from sphcli.analysis.waves import (fit_wavenumber, harmonics, incident_reflected, irregular_stats, standing_pattern,
+                                  wave_energy)
 from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
 
@@ -236,6 +237,100 @@ def flap_check(dp=0.04, workdir="validate_waves", threads=None, H=0.1, T=1.5, tm
         out(f"{pad:>6}: H {r['H']:.4f} m ({100 * r['H_err']:+.1f} %), L {r['L']:.4f} m ({100 * r['L_err']:+.1f} %), "
             f"{r['ngauges']} gauges, {s['np']} particles, wall {wall:.0f} s")
     return rows
+
+
+SPECTRUM_PADDLE = """<piston_spectrum>
+    <mkbound value="1" /> <waveorder value="1" /> <depth value="{depth}" /> <spectrum value="jonswap" />
+    <discretization value="stretched" /> <waveheight value="{Hs}" /> <waveperiod value="{Tp}" />
+    <peakcoef value="{gamma}" /> <waves value="{n}" /> <randomseed value="{seed}" /> <ramptime value="{ramp}" />
+</piston_spectrum>"""
+
+
+def spectrum_check(dp=0.04, workdir="validate_waves", threads=None, Hs=0.1, Tp=1.5, gamma=3.3, periods=60, seed=1,
+                   flume=7.5, out=print):
+    """A first-order JONSWAP sea from the piston into a flume closed by a damping zone one peak wave length long
+    (:func:`damping_check`'s, reflection ~1.5 %): Hm0, Tp, Tm01, Tm02 at the gauges between the paddle and the zone
+    over ``periods`` peak periods after the ramp and the travel time, against the target (issue 13: Hm0 and Tp
+    within 5 %, density within 15 % over 0.7 - 1.5 fp, with at least 150 peak periods of record or several seeds;
+    the density is compared over 4 bands of 0.2 fp, which is what a record of this length can resolve)."""
+    from solver.waves.spectrum import spectrum_density
+    fw = theory.wave_facts(Hs, Tp, DEPTH)
+    zone = (round(flume - fw.L, 3), flume, 1.0, 10.0)
+    xs = tuple(np.round(np.arange(1.0, zone[0] - 0.99, 0.5), 3))
+    ramp = 2.0 * Tp
+    cg_slow = theory.group_velocity(Tp / 2.0, DEPTH)          # the 2 fp components are the last to arrive
+    t0 = ramp + max(xs) / cg_slow
+    tmax = t0 + periods * Tp
+
+    def edit(root):
+        wp = root.find("execution/special/wavepaddles")
+        for c in list(wp):
+            wp.remove(c)
+        wp.append(etree.fromstring(SPECTRUM_PADDLE.format(depth=DEPTH, Hs=Hs, Tp=Tp, gamma=gamma, n=200, seed=seed,
+                                                          ramp=ramp)))
+        special = root.find("execution/special")
+        zone_el = etree.SubElement(etree.Element("damping"), "dampingzone")
+        special.insert(0, zone_el.getparent())
+        _set(zone_el, "limitmin", x=zone[0], y=0, z=0)
+        _set(zone_el, "limitmax", x=zone[1], y=0, z=0)
+        _set(zone_el, "overlimit", value=zone[2])
+        _set(zone_el, "redumax", value=zone[3])
+        mains = root.find("casedef/geometry/commands/mainlist")
+        boxes = mains.findall("drawbox")
+        boxes[0].find("size").set("x", repr(flume + 0.3))
+        fb = mains.find("fillbox")
+        fb.set("x", repr(flume / 2))
+        fb.find("size").set("x", repr(flume))
+        root.find("casedef/geometry/definition/pointmax").set("x", repr(flume + 0.5))
+        _set_gauges(root, xs)
+
+    tag = f"spectrum_dp{dp:g}_Hs{Hs:g}_Tp{Tp:g}_g{gamma:g}_s{seed}_p{periods}"
+    od = Path(workdir) / tag
+    done = od / "Run.done"
+    out(f"spectrum check: JONSWAP Hs {Hs} m, Tp {Tp} s, gamma {gamma}, h {DEPTH} m, seed {seed}; damping zone x "
+        f"{zone[0]:g} .. {flume:g} m; gauges {xs[0]:g} .. {xs[-1]:g} m; record {t0:.1f} .. {tmax:.1f} s "
+        f"({periods} Tp); dp {dp:g}")
+    if done.exists():
+        wall, npart = done.read_text().split()
+        wall, s = float(wall), {"np": int(npart)}
+    else:
+        od = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 1.0},
+                     xml_edit=edit)
+        t_start = time.perf_counter()
+        s = Run(od, threads=threads, progress=False, log=lambda *a: None).run()
+        wall = time.perf_counter() - t_start
+        done.write_text(f"{wall:.3f} {s['np']}\n")
+    g = read_gauges(od)
+    rows = []
+    fp = 1.0 / Tp
+    bands = [(0.7 + 0.2 * i, 0.9 + 0.2 * i) for i in range(4)]
+    S_acc = None
+    for x, (t, eta) in g.items():
+        st = irregular_stats(t, eta, t0, tmax)
+        rows.append(dict(x=x, **{k: st[k] for k in ("Hm0", "Tp", "Tm01", "Tm02", "H13", "Hmax", "n_waves")}))
+        S_acc = st["S"] if S_acc is None else S_acc + st["S"]
+        f = st["f"]
+    S_mean = S_acc / len(g)
+    trap = np.trapezoid if hasattr(np, "trapezoid") else np.trapz
+    band_err = []
+    for lo, hi in bands:
+        sel = (f >= lo * fp) & (f <= hi * fp)
+        ff = np.linspace(lo * fp, hi * fp, 200)
+        band_err.append(float(trap(S_mean[sel], f[sel]) / trap(spectrum_density(ff, Hs, Tp, gamma), ff)
+                              * (ff[-1] - ff[0]) / (f[sel][-1] - f[sel][0]) - 1) if sel.sum() > 1 else math.nan)
+    hm0 = float(np.mean([r["Hm0"] for r in rows]))
+    tpm = float(np.mean([r["Tp"] for r in rows]))
+    res = {"dp": dp, "np": s["np"], "wall": wall, "Hs": Hs, "Tp": Tp, "periods": periods, "rows": rows,
+           "Hm0": hm0, "Hm0_err": hm0 / Hs - 1, "Tp_mean": tpm, "Tp_err": tpm / Tp - 1, "band_err": band_err,
+           "f": f, "S": S_mean}
+    for r in rows:
+        out(f"x = {r['x']:g} m: Hm0 {r['Hm0']:.4f} m, Tp {r['Tp']:.3f} s, Tm01 {r['Tm01']:.3f} s, Tm02 "
+            f"{r['Tm02']:.3f} s, H1/3 {r['H13']:.4f} m, Hmax {r['Hmax']:.4f} m, {r['n_waves']} waves")
+    out(f"mean over gauges: Hm0 {hm0:.4f} m ({100 * res['Hm0_err']:+.1f} %), Tp {tpm:.3f} s "
+        f"({100 * res['Tp_err']:+.1f} %); band energy vs target over 0.7-1.5 fp: "
+        + ", ".join(f"{lo:.1f}-{hi:.1f} fp {100 * e:+.0f} %" for (lo, hi), e in zip(bands, band_err))
+        + f"; {s['np']} particles, wall {wall:.0f} s")
+    return res
 
 
 # The second-order check needs a wave whose spurious free second harmonic (first-order generation) stands well
@@ -521,6 +616,24 @@ def plot_solitary(res, png):
     ax.set_ylabel("/ H")
     ax.set_title(f"solitary H/h = {res['H'] / DEPTH:g}, dp {res['dp']:g}: c = {res['c']:.3f} m/s "
                  f"({100 * res['c_err']:+.1f} % vs sqrt(g(h+H)))", fontsize=9)
+    ax.legend(fontsize=8)
+    save_png(fig, png)
+
+
+def plot_spectrum(res, png):
+    """Measured spectrum (mean over the gauges) against the JONSWAP target."""
+    from solver.waves.spectrum import spectrum_density
+    _, (fig, ax) = plt_figure(figsize=(6.5, 4))
+    fp = 1.0 / res["Tp"]
+    ax.plot(res["f"] / fp, res["S"], "-", lw=1.2, label=f"SPH, mean of {len(res['rows'])} gauges: Hm0 "
+                                                      f"{res['Hm0']:.3f} m ({100 * res['Hm0_err']:+.1f} %)")
+    ff = np.linspace(0.3 * fp, 3.0 * fp, 400)
+    ax.plot(ff / fp, spectrum_density(ff, res["Hs"], res["Tp"]), "k--", label=f"target JONSWAP Hs {res['Hs']:g} m")
+    ax.axvspan(0.7, 1.5, color="0.93")
+    ax.set_xlim(0, 3)
+    ax.set_xlabel("f / fp")
+    ax.set_ylabel("S [m^2/Hz]")
+    ax.set_title(f"irregular waves, dp {res['dp']:g}, {res['periods']} Tp of record", fontsize=9)
     ax.legend(fontsize=8)
     save_png(fig, png)
 
