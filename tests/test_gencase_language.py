@@ -254,3 +254,22 @@ def test_unsupported_shape_modes_and_commands_are_named(tmp_path):
     for elem in ("drawellipsoid", "scale", "matrixpush", "drawbathymetry", "redraw"):
         with pytest.raises(NotSupportedError, match=f"{elem} is not supported yet"):
             load_case_def(write(tmp_path, case_xml(BOX5 + f"<{elem}/>")))
+
+
+def test_binary_legacy_vtk_polydata(tmp_path):
+    """A binary legacy POLYDATA (what DualSPHysics's pump example ships; meshio exits the process on it) reads as
+    the same geometry as its ASCII twin."""
+    from sphcli.gencase.mesh import load_geometry
+    pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=">f4")
+    polys = np.array([3, 0, 2, 1, 3, 0, 1, 3, 3, 0, 3, 2, 3, 1, 2, 3], dtype=">i4")
+    head = b"# vtk DataFile Version 3.0\ntetra\nBINARY\nDATASET POLYDATA\nPOINTS 4 float\n"
+    (tmp_path / "b.vtk").write_bytes(head + pts.tobytes() + b"\nPOLYGONS 4 16\n" + polys.tobytes() + b"\n")
+    ascii_ = "# vtk DataFile Version 3.0\ntetra\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n" + \
+        " ".join(map(str, pts.astype(float).ravel())) + "\nPOLYGONS 4 16\n" + " ".join(map(str, polys)) + "\n"
+    (tmp_path / "a.vtk").write_text(ascii_)
+    gb, ga = load_geometry(tmp_path / "b.vtk"), load_geometry(tmp_path / "a.vtk")
+    assert np.array_equal(gb.vertices, ga.vertices) and np.array_equal(gb.faces, ga.faces)
+    assert len(gb.faces) == 4 and gb.is_closed()
+    (tmp_path / "t.vtk").write_bytes(head + pts.tobytes()[:20])          # truncated: one error, no exit
+    with pytest.raises(CaseError, match="ends inside a binary block"):
+        load_geometry(tmp_path / "t.vtk")

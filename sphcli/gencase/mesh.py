@@ -7,11 +7,12 @@ A :class:`Geometry` is triangles plus line segments sharing one vertex array (fl
 Formats (:func:`load_geometry`):
 
 * ``.stl .ply .obj .off`` -- trimesh (binary and ASCII STL/PLY).
-* ``.vtk`` (legacy) -- our own reader for ASCII ``DATASET POLYDATA`` with ``POINTS``, ``POLYGONS``,
-  ``TRIANGLE_STRIPS``, ``LINES`` (``VERTICES`` ignored: points make no surface); polygons are fan-triangulated
-  (exact for convex polygons, which is what mesh exporters write), strips are split with alternating winding so the
-  normals stay consistent, a polyline of n points gives n-1 segments. Anything else (binary, UNSTRUCTURED_GRID, the
-  5.1 OFFSETS/CONNECTIVITY layout) goes to meshio.
+* ``.vtk`` (legacy) -- our own reader for ASCII and binary (big-endian, classic cell layout) ``DATASET POLYDATA``
+  with ``POINTS``, ``POLYGONS``, ``TRIANGLE_STRIPS``, ``LINES`` (``VERTICES`` ignored: points make no surface);
+  polygons are fan-triangulated (exact for convex polygons, which is what mesh exporters write), strips are split
+  with alternating winding so the normals stay consistent, a polyline of n points gives n-1 segments (meshio cannot
+  read binary POLYDATA: it exits the process). Anything else (UNSTRUCTURED_GRID, the ASCII 5.1
+  OFFSETS/CONNECTIVITY layout) goes to meshio; what meshio cannot read either is one error line.
 * ``.vtp .vtu`` -- meshio (triangle, quad, polygon, triangle_strip, line cells).
 
 Coincident vertices are merged (relative tolerance 1e-9 of the bounding-box size) so an STL's triangle soup becomes
@@ -219,7 +220,7 @@ def _strip(strip):
 
 
 def _load_legacy_vtk(p: Path, polyselec) -> Geometry | None:
-    """ASCII legacy POLYDATA; returns None for anything else (caller falls back to meshio)."""
+    """ASCII and binary legacy POLYDATA; returns None for anything else (caller falls back to meshio)."""
     with open(p, "rb") as fh:
         raw = fh.read()
     text = raw.decode("latin-1")
@@ -227,6 +228,8 @@ def _load_legacy_vtk(p: Path, polyselec) -> Geometry | None:
     if len(lines) < 4 or not lines[0].lower().startswith("# vtk"):
         raise GeometryError(f"{p} is not a legacy VTK file (first line must start with '# vtk DataFile')",
                             file=str(p))
+    if lines[2].strip().upper() == "BINARY":
+        return _load_legacy_vtk_binary(p, raw, polyselec)
     if lines[2].strip().upper() != "ASCII":
         return None
     tokens = " ".join(lines[3:]).split()
@@ -281,6 +284,91 @@ def _load_legacy_vtk(p: Path, polyselec) -> Geometry | None:
             raise GeometryError(f"{p}: a {what} refers to point {int(arr.max())} but there are {len(pts)} points",
                                 file=str(p))
     return Geometry(pts, f, s)
+
+
+_VTK_TYPES = {"float": ">f4", "double": ">f8", "int": ">i4", "vtktypeint32": ">i4", "long": ">i8",
+              "vtktypeint64": ">i8", "unsigned_int": ">u4", "short": ">i2", "unsigned_short": ">u2"}
+
+
+def _load_legacy_vtk_binary(p: Path, raw: bytes, polyselec) -> Geometry | None:
+    """Binary legacy POLYDATA (big-endian, the classic cell layout: DualSPHysics's pump example), which meshio
+    cannot read; another dataset goes to meshio (None)."""
+    pos = 0
+
+    def line() -> str:
+        nonlocal pos
+        while True:
+            end = raw.find(b"\n", pos)
+            if end < 0:
+                text, pos = raw[pos:], len(raw)
+            else:
+                text, pos = raw[pos:end], end + 1
+            text = text.decode("latin-1").strip()
+            if text or pos >= len(raw):
+                return text
+
+    def block(count: int, dtype: str) -> np.ndarray:
+        nonlocal pos
+        size = np.dtype(dtype).itemsize * count
+        if pos + size > len(raw):
+            raise GeometryError(f"{p}: the file ends inside a binary block of {count} values", file=str(p))
+        arr = np.frombuffer(raw, dtype=dtype, count=count, offset=pos)
+        pos += size
+        return arr
+
+    for _ in range(3):
+        line()
+    head = line().split()
+    if len(head) < 2 or head[0].upper() != "DATASET" or head[1].upper() != "POLYDATA":
+        return None
+    sel = None if polyselec is None else {s.lower() for s in polyselec}
+    pts, tris, segs = None, [], []
+    while pos < len(raw):
+        words = line().split()
+        if not words:
+            break
+        key = words[0].upper()
+        if key == "POINTS":
+            n, kind = int(words[1]), words[2].lower()
+            if kind not in _VTK_TYPES:
+                raise GeometryError(f"{p}: POINTS of type {kind!r} is not readable", file=str(p))
+            pts = block(3 * n, _VTK_TYPES[kind]).astype(np.float64).reshape(n, 3)
+        elif key in ("POLYGONS", "TRIANGLE_STRIPS", "LINES", "VERTICES"):
+            ncell, size = int(words[1]), int(words[2])
+            save = pos
+            if line().upper().startswith("OFFSETS"):
+                raise GeometryError(f"{p}: binary legacy VTK with the 5.1 OFFSETS/CONNECTIVITY layout is not "
+                                    f"readable here; save it as ASCII legacy VTK, .vtp or .stl", file=str(p))
+            pos = save
+            arr = block(size, ">i4").astype(np.int64)
+            i = 0
+            for _ in range(ncell):
+                k = int(arr[i])
+                cell = arr[i + 1: i + 1 + k].tolist()
+                i += 1 + k
+                if key == "POLYGONS":
+                    kind = "triangles" if k == 3 else "quads" if k == 4 else "otherpolys"
+                    if sel is None or kind in sel or "polygons" in sel:
+                        tris.extend(_fan(cell))
+                elif key == "TRIANGLE_STRIPS":
+                    if sel is None or "triangles" in sel or "polygons" in sel:
+                        tris.extend(_strip(cell))
+                elif key == "LINES":
+                    if sel is None or "lines" in sel:
+                        segs.extend(zip(cell[:-1], cell[1:]))
+        elif key in ("POINT_DATA", "CELL_DATA", "FIELD", "METADATA"):
+            break
+        else:
+            raise GeometryError(f"{p}: unexpected keyword {words[0]!r} in binary legacy VTK POLYDATA", file=str(p))
+    if pts is None:
+        raise GeometryError(f"{p}: no POINTS block", file=str(p))
+    f = np.array(tris, dtype=np.int64).reshape(-1, 3)
+    sg = np.array(segs, dtype=np.int64).reshape(-1, 2)
+    for arr, what in ((f, "polygon"), (sg, "line")):
+        if arr.size and (arr.min() < 0 or arr.max() >= len(pts)):
+            raise GeometryError(f"{p}: a {what} refers to point {int(arr.max())} but there are {len(pts)} points",
+                                file=str(p))
+    return Geometry(pts, f, sg)
 
 
 def _load_meshio(p: Path, polyselec) -> Geometry:
