@@ -5,6 +5,7 @@ import csv
 from pathlib import Path
 
 import click
+import numpy as np
 
 from sphcli.io.atomic import atomic_path
 
@@ -121,12 +122,12 @@ def stiff_cmd(dp, outdir, threads):
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
 @click.option("--check", type=click.Choice(["hl", "harmonic", "awas", "damping", "solitary", "flap", "spectrum",
-                                           "all"]),
+                                           "focused", "all"]),
               default="hl",
               show_default=True, help="hl: H and L vs linear theory; harmonic: free 2nd harmonic, order 1 vs 2; "
                                       "awas: wall + AWAS; damping: wall + damping zone, reflection; solitary: "
                                       "piston_solitary height, celerity, tail; flap: flap vs piston H and L; spectrum: "
-                                      "JONSWAP Hm0, Tp, band energy")
+                                      "JONSWAP Hm0, Tp, band energy; focused: NewWave group place, time, crest")
 def waves_cmd(dps, outdir, threads, check):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
@@ -166,6 +167,11 @@ def waves_cmd(dps, outdir, threads, check):
                             for r in res["rows"]],
                ["dp", "np", "wall", "x", "Hm0", "Hs", "Tp", "Tp_target", "Tm01", "Tm02", "H13", "Hmax", "n_waves"],
                waves.plot_spectrum, res)
+    if check in ("focused", "all"):
+        res = waves.focused_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
+        report("focused", [{k: v for k, v in res.items() if np.ndim(v) == 0}],
+               ["dp", "np", "wall", "Hs", "Tp", "xf", "t_focus", "A_linear", "x_max", "t_max", "A_max", "x_err_Lp",
+                "t_err_Tp", "A_err"], waves.plot_focused, res)
     if check in ("solitary", "all"):
         res = waves.solitary_check(dp=(dps or (0.02,))[0], workdir=work, threads=threads, out=click.echo)
         report("solitary", [dict(r, dp=res["dp"], np=res["np"], wall=res["wall"], c=res["c"], c_theory=res["c_theory"],

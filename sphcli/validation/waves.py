@@ -333,6 +333,90 @@ def spectrum_check(dp=0.04, workdir="validate_waves", threads=None, Hs=0.1, Tp=1
     return res
 
 
+FOCUSED_PADDLE = """<piston_focused>
+    <mkbound value="1" /> <waveorder value="1" /> <depth value="{depth}" /> <spectrum value="jonswap" />
+    <discretization value="regular" /> <waveheight value="{Hs}" /> <waveperiod value="{Tp}" /> <peakcoef value="3.3" />
+    <waves value="64" /> <xf value="{xf}" /> <fphase value="0" /> <maxwaveh nwaves="1000" /> <ramptime value="1" />
+    <fpretime value="{pre}" />
+</piston_focused>"""
+
+
+def focused_check(dp=0.02, workdir="validate_waves", threads=None, Hs=0.05, Tp=1.5, xf=3.0, fpretime=1.0,
+                  out=print):
+    """A linear NewWave group focused at xf (first order), into a damping zone: where and when the largest crest
+    appears along the gauges 0.5 xf .. 1.5 xf (every 0.1 m), and its height, against the target (issue 13: time
+    within 0.1 Tp, place within 0.1 Lp, crest within 10 % of the linear sum)."""
+    from solver.waves.spectrum import FocusedMotion
+    m = FocusedMotion(Hs, Tp, DEPTH, xf, nwaves=1000, fpretime=fpretime, ramptime=1.0, waves=64)
+    Lp = theory.wave_facts(Hs, Tp, DEPTH).L
+    flume = 8.0
+    zone = (round(xf + 2.0, 3), flume, 1.0, 10.0)
+    xs = tuple(np.round(np.arange(0.5 * xf, 1.5 * xf + 1e-9, 0.1), 3))
+    tmax = m.t_focus + 2.0 * Tp
+
+    def edit(root):
+        wp = root.find("execution/special/wavepaddles")
+        for c in list(wp):
+            wp.remove(c)
+        wp.append(etree.fromstring(FOCUSED_PADDLE.format(depth=DEPTH, Hs=Hs, Tp=Tp, xf=xf, pre=fpretime)))
+        special = root.find("execution/special")
+        zone_el = etree.SubElement(etree.Element("damping"), "dampingzone")
+        special.insert(0, zone_el.getparent())
+        _set(zone_el, "limitmin", x=zone[0], y=0, z=0)
+        _set(zone_el, "limitmax", x=zone[1], y=0, z=0)
+        _set(zone_el, "overlimit", value=zone[2])
+        _set(zone_el, "redumax", value=zone[3])
+        _set_gauges(root, xs)
+
+    tag = f"focused_dp{dp:g}_Hs{Hs:g}_Tp{Tp:g}_xf{xf:g}_pre{fpretime:g}"
+    od = Path(workdir) / tag
+    done = od / "Run.done"
+    out(f"focused check: NewWave group, Hs {Hs} m, Tp {Tp} s (Lp {Lp:.3f} m), linear crest {m.crest:.4f} m at x = "
+        f"{xf:g} m, t = {m.t_focus:.3f} s; gauges {xs[0]:g} .. {xs[-1]:g} m; damping zone from {zone[0]:g} m; dp {dp:g}")
+    if done.exists():
+        wall, npart = done.read_text().split()
+        wall, s = float(wall), {"np": int(npart)}
+    else:
+        od = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 0.5},
+                     xml_edit=edit)
+        t_start = time.perf_counter()
+        s = Run(od, threads=threads, progress=False, log=lambda *a: None).run()
+        wall = time.perf_counter() - t_start
+        done.write_text(f"{wall:.3f} {s['np']}\n")
+    g = read_gauges(od)
+    gx = np.array(list(g))
+    crest = np.array([float(e.max()) for _, e in g.values()])
+    tcrest = np.array([float(t[np.argmax(e)]) for t, e in g.values()])
+    j = int(np.argmax(crest))
+    x_best = float(gx[j])
+    if 0 < j < len(gx) - 1:                 # a parabola through the three gauges at the maximum
+        a, b, c = crest[j - 1], crest[j], crest[j + 1]
+        den = a - 2 * b + c
+        if den < 0:
+            x_best = float(gx[j] + 0.5 * (a - c) / den * (gx[1] - gx[0]))
+    res = {"dp": dp, "np": s["np"], "wall": wall, "Hs": Hs, "Tp": Tp, "Lp": Lp, "xf": xf, "t_focus": m.t_focus,
+           "A_linear": m.crest, "x_max": x_best, "t_max": float(tcrest[j]), "A_max": float(crest[j]),
+           "x_err_Lp": (x_best - xf) / Lp, "t_err_Tp": (float(tcrest[j]) - m.t_focus) / Tp,
+           "A_err": float(crest[j]) / m.crest - 1, "x": gx, "crest": crest, "t_crest": tcrest}
+    out(f"largest crest {res['A_max']:.4f} m ({100 * res['A_err']:+.1f} % of the linear sum) at x = {x_best:.3f} m "
+        f"({res['x_err_Lp']:+.3f} Lp), t = {res['t_max']:.3f} s ({res['t_err_Tp']:+.3f} Tp); {s['np']} particles, "
+        f"wall {wall:.0f} s")
+    return res
+
+
+def plot_focused(res, png):
+    _, (fig, ax) = plt_figure(figsize=(6.5, 4))
+    ax.plot(res["x"], res["crest"] / res["A_linear"], "o-", ms=3, label="largest crest / linear sum")
+    ax.axvline(res["xf"], color="k", ls="--", lw=1, label=f"target focus x = {res['xf']:g} m")
+    ax.axhline(1.0, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("crest / A")
+    ax.set_title(f"focused group, dp {res['dp']:g}: crest {100 * res['A_err']:+.1f} %, place "
+                 f"{res['x_err_Lp']:+.3f} Lp, time {res['t_err_Tp']:+.3f} Tp", fontsize=9)
+    ax.legend(fontsize=8)
+    save_png(fig, png)
+
+
 # The second-order check needs a wave whose spurious free second harmonic (first-order generation) stands well
 # above what the SPH model makes by itself (~2 mm at dp 0.02 for the H = 0.1 m, T = 1.5 s template wave, where the
 # spurious wave is only ~0.2 mm). At kh = 0.69 (h 0.5 m, T 2.2 s, H 0.1 m, Ursell 16.4 < 26.3) Madsen's paddle term
