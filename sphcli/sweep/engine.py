@@ -151,7 +151,8 @@ def run_sweep(spec: SweepSpec, *, scheduler=None, workers=None, retry_failed=Fal
             results[t["run_id"]] = dict(old, skipped=True)
         else:
             todo.append(dict(t, retry_failed=retry_failed))
-    log(f"sweep {spec.path.name}: {len(tasks)} runs in {spec.out / RUNS}; {len(results)} finished before, "
+    log(f"sweep {spec.path.name}: {len(tasks)} run{'s' * (len(tasks) != 1)} in {spec.out / RUNS}; "
+        f"{len(results)} finished before, "
         f"{len(todo)} to run" + (f" ({spec.threads} thread{'s' * (spec.threads > 1)} each)" if todo else ""))
     if todo:
         _run_tasks(todo, results, len(tasks), scheduler, workers, spec.threads, progress, log)
@@ -217,4 +218,6 @@ def _one_line(r: dict) -> str:
         m = ", ".join(f"{k} {'none' if v is None else f'{v:.4g}'}" for k, v in r.get("metrics", {}).items())
         return (f"done   {r['run_id']}: {r.get('particles')} particles, {r.get('steps')} steps, "
                 f"{r.get('wall_s', 0):.2f} s" + (", resumed" if r.get("resumed") else "") + (f"; {m}" if m else ""))
+    if r.get("status") == "busy":
+        return f"BUSY   {r['run_id']}: {r.get('reason')} (not run now)"
     return f"FAILED {r['run_id']} ({r.get('stage')}): {r.get('reason')}"
