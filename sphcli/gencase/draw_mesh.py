@@ -15,8 +15,10 @@ Transform order: scale, rotate x then y then z, move, whatever the order of the 
 :mod:`sphcli.gencase.mesh`). What is drawn (:func:`sphcli.gencase.lattice.geometry_nodes`):
 
 * ``autofill="true"`` -- fill the mesh; an open mesh is an error that names a boundary edge's coordinates.
-* otherwise ``setdrawmode`` decides: ``full``/``solid`` (the default) fill a closed mesh and draw an open one as its
-  surface (a warning says where the hole is); ``face`` draws only the surface. ``wire`` is not supported.
+* otherwise ``setdrawmode`` decides: ``full`` (the default) fills a closed mesh and draws an open one as its
+  surface (a warning says where the hole is); ``face`` draws only the surface; ``solid`` the fill without the
+  surface band (GenCase's solid mode, as for boxes). ``wire`` is not supported.
+* the mainlist's ``<move>``/``<rotate>`` (:mod:`sphcli.gencase.draw`) apply after the file's own transforms.
   (DualSPHysics draws only the faces unless told ``autofill``; filling a closed mesh is our clearer default.)
 * ``<layers vdp>``: surface layers at multiples of dp along the outward/winding normal (negative = inside / behind),
   added to the fill or the surface; without it a surface drawing is layer 0 (the nodes within dp/2).
@@ -30,9 +32,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from sphcli.errors import NotSupportedError
 from sphcli.gencase.lattice import geometry_nodes
-from sphcli.gencase.mesh import GeometryError, Transform, apply_transform, load_geometry
+from sphcli.gencase.mesh import Geometry, GeometryError, Transform, apply_transform, load_geometry
 from sphcli.gencase.draw import _check_budget, _nodes_in, register
 
 CHILDREN = {"drawscale", "drawrotate", "drawmove", "drawcenter", "depth", "polyselec", "layers"}
@@ -76,6 +80,8 @@ def _drawfile(elem, state, kind: str):
         geom = apply_transform(geom, tf)
     except GeometryError as exc:
         raise _rewrap(ctx, elem, exc) from None
+    if state.transformed:           # the mainlist's <move>/<rotate>, after the file's own transforms
+        geom = Geometry(state.apply(geom.vertices), geom.faces, geom.lines, geom.path)
     autofill = ctx.bool_attr(elem, "autofill", False)
     ctx.bool_attr(elem, "advanced", False)
     if state.drawmode == "wire":
@@ -96,6 +102,10 @@ def _drawfile(elem, state, kind: str):
     try:
         sel = geometry_nodes(geom, lat, fill=fill, layers=layers, element=elem.tag,
                              line=elem.sourceline)
+        if state.drawmode == "solid" and sel.filled and layers is None:
+            # GenCase's solid mode: the interior without the surface band (as for boxes and primitives)
+            band = lat.ijk_keys(geometry_nodes(geom, lat, fill=False).ijk)
+            sel.ijk = sel.ijk[~np.isin(lat.ijk_keys(sel.ijk), band)]
     except GeometryError as exc:
         raise _rewrap(ctx, elem, exc) from None
     for w in sel.warnings:      # with the case's other warnings: sph gencase prints them, --check lists them
