@@ -459,11 +459,7 @@ def _regular_wave(elem, ctx: Ctx, gravity: float, keys) -> dict:
     if H / depth > 0.78:
         raise ctx.error(e_H, f"waveheight {H:g} m cannot be generated in {depth:g} m of water: H/h = "
                            f"{H / depth:.3g} exceeds the depth-limited breaking ratio 0.78")
-    savemotion = None
-    sm = children(elem, "savemotion")
-    if sm:
-        savemotion = {k2: ctx.number(sm[0], k2, v) for k2, v in sm[0].attrib.items()
-                      if k2 not in ("comment", "units_comment", "cmt") and not k2.startswith("_")}
+    savemotion = _save_attrs(elem, ctx, "savemotion")
     return dict(mkbound=mkbound, depth=depth, waveheight=H, waveperiod=T, start=start, duration=duration,
                 waveorder=order, gainstroke=gain, phase=phase, ramp=ramp, savemotion=savemotion,
                 gravity=float(gravity), file=ctx.file, line=elem.sourceline), e_ord
@@ -473,15 +469,7 @@ def parse_piston(elem, ctx: Ctx | None = None, *, gravity: float = theory.G) -> 
     """One ``<piston>`` element -> :class:`PistonConfig` (validated: the paddle must be able to make the wave)."""
     ctx = ctx or Ctx()
     common, _ = _regular_wave(elem, ctx, gravity, PISTON_KEYS)
-    pdir = (1.0, 0.0, 0.0)
-    pd = children(elem, "pistondir")
-    if pd:
-        pdir = ctx.point(pd[0])
-        if not np.linalg.norm(pdir) > 0:
-            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
-        n = float(np.linalg.norm(pdir))
-        pdir = tuple(float(c) / n for c in pdir)
-    cfg = PistonConfig(pistondir=pdir, **common)
+    cfg = PistonConfig(pistondir=_pistondir(elem, ctx, gravity), **common)
     aw = children(elem, "awas_zsurf")
     if len(aw) > 1:
         raise ctx.error(aw[1], "<awas_zsurf> given more than once")
@@ -613,6 +601,17 @@ def _spectrum_settings(elem, ctx: Ctx, gravity: float, keys, *, waves: int, disc
         autofit = bool(ctx.bool_attr(se, "autofit", False))
         if serieini < 0:
             raise ctx.error(se, f"serieini must not be negative, got {serieini:g}")
+    pdir = _pistondir(elem, ctx, gravity)
+    return dict(mkbound=mkbound, depth=depth, waveheight=Hs, waveperiod=Tp, spectrum=texts.get("spectrum", "jonswap"),
+                discretization=texts.get("discretization", discretization), peakcoef=gamma, waves=nw,
+                randomseed=seed, serieini=serieini, autofit=autofit, ramptime=ramptime, start=start,
+                duration=duration, gainstroke=gain, pistondir=pdir, savemotion=_save_attrs(elem, ctx, "savemotion"),
+                saveserie=_save_attrs(elem, ctx, "saveserie"), gravity=float(gravity), file=ctx.file,
+                line=elem.sourceline)
+
+
+def _pistondir(elem, ctx: Ctx, gravity: float) -> tuple:
+    """``<pistondir>`` as a unit vector (default (1, 0, 0)); and gravity must point down to make waves."""
     pdir = (1.0, 0.0, 0.0)
     pd = children(elem, "pistondir")
     if pd:
@@ -623,12 +622,7 @@ def _spectrum_settings(elem, ctx: Ctx, gravity: float, keys, *, waves: int, disc
         pdir = tuple(float(c) / n for c in pdir)
     if not gravity > 0:
         raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
-    return dict(mkbound=mkbound, depth=depth, waveheight=Hs, waveperiod=Tp, spectrum=texts.get("spectrum", "jonswap"),
-                discretization=texts.get("discretization", discretization), peakcoef=gamma, waves=nw,
-                randomseed=seed, serieini=serieini, autofit=autofit, ramptime=ramptime, start=start,
-                duration=duration, gainstroke=gain, pistondir=pdir, savemotion=_save_attrs(elem, ctx, "savemotion"),
-                saveserie=_save_attrs(elem, ctx, "saveserie"), gravity=float(gravity), file=ctx.file,
-                line=elem.sourceline)
+    return pdir
 
 
 def _attrs_of(e, ctx: Ctx) -> dict:
@@ -688,21 +682,8 @@ def parse_piston_solitary(elem, ctx: Ctx | None = None, *, gravity: float = theo
             el = e_H if i == 1 else children(elem, f"waveheight{i}")[0] if children(elem, f"waveheight{i}") else e_H
             raise ctx.error(el, f"wave {i}: H = {hi:g} m cannot be generated in {depth:g} m of water: H/h = "
                                 f"{hi / depth:.3g} is above McCowan's breaking limit {MCCOWAN}")
-    pdir = (1.0, 0.0, 0.0)
-    pd = children(elem, "pistondir")
-    if pd:
-        pdir = ctx.point(pd[0])
-        n = float(np.linalg.norm(pdir))
-        if not n > 0:
-            raise ctx.error(pd[0], "pistondir must be a non-zero vector")
-        pdir = tuple(float(c) / n for c in pdir)
-    if not gravity > 0:
-        raise ctx.error(elem, "gravity must point down (|g| > 0) to generate waves")
-    savemotion = None
-    sm = children(elem, "savemotion")
-    if sm:
-        savemotion = {k2: ctx.number(sm[0], k2, v) for k2, v in sm[0].attrib.items()
-                      if k2 not in ("comment", "units_comment", "cmt") and not k2.startswith("_")}
+    pdir = _pistondir(elem, ctx, gravity)
+    savemotion = _save_attrs(elem, ctx, "savemotion")
     return SolitaryConfig(mkbound=mkbound, depth=depth, heights=tuple(heights), theory=th, start=start,
                           durationcoef=dcoef, startcoefs=tuple(coefs), pistondir=pdir, savemotion=savemotion,
                           gravity=float(gravity), file=ctx.file, line=elem.sourceline)

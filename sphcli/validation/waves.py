@@ -65,6 +65,45 @@ def _set_gauges(root, xs):
         _set(s, "pointdp", coefdp=0.25)
 
 
+def _run_once(workdir, tag, dp, tmax, tout, edit, threads=None, reuse=True, log=lambda *a: None):
+    """gencase + run of the edited template into ``workdir/tag`` unless a finished run of that tag is there (its
+    Run.done marker: wall seconds and particles); returns (outdir, wall seconds, summary)."""
+    od = Path(workdir) / tag
+    done = od / "Run.done"
+    if reuse and done.exists():
+        wall, npart = done.read_text().split()
+        return od, float(wall), {"np": int(npart), "reused": True}
+    od = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": tout}, xml_edit=edit)
+    t0 = time.perf_counter()
+    summary = Run(od, threads=threads, progress=False, log=log).run()
+    wall = time.perf_counter() - t0
+    done.write_text(f"{wall:.3f} {summary['np']}\n")
+    return od, wall, summary
+
+
+def _add_damping(root, zone):
+    """A <damping><dampingzone> along x: zone = (xmin, xmax, overlimit, redumax)."""
+    x0, x1, over, redu = zone
+    special = root.find("execution/special")
+    z = etree.SubElement(etree.Element("damping"), "dampingzone")
+    special.insert(0, z.getparent())
+    _set(z, "limitmin", x=x0, y=0, z=0)
+    _set(z, "limitmax", x=x1, y=0, z=0)
+    _set(z, "overlimit", value=over)
+    _set(z, "redumax", value=redu)
+
+
+def _set_flume_length(root, flume):
+    """The template's bed and end wall, fluid box and domain set to a flume ``flume`` metres long."""
+    mains = root.find("casedef/geometry/commands/mainlist")
+    boxes = mains.findall("drawbox")
+    boxes[0].find("size").set("x", repr(flume + 0.3))
+    fb = mains.find("fillbox")
+    fb.set("x", repr(flume / 2))
+    fb.find("size").set("x", repr(flume))
+    root.find("casedef/geometry/definition/pointmax").set("x", repr(flume + 0.5))
+
+
 def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauges=None, awas=False,
               duration=0.0, ramp=1.0, threads=None, tag=None, reuse=True, damping=None, paddle="piston",
               log=lambda *a: None):
@@ -76,14 +115,7 @@ def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauge
 
     def edit(root):
         if damping is not None:
-            x0, x1, over, redu = damping
-            special = root.find("execution/special")
-            zone = etree.SubElement(etree.Element("damping"), "dampingzone")
-            special.insert(0, zone.getparent())
-            _set(zone, "limitmin", x=x0, y=0, z=0)
-            _set(zone, "limitmax", x=x1, y=0, z=0)
-            _set(zone, "overlimit", value=over)
-            _set(zone, "redumax", value=redu)
+            _add_damping(root, damping)
         wp = root.find("execution/special/wavepaddles/piston")
         _set(wp, "waveheight", value=H)
         _set(wp, "waveperiod", value=T)
@@ -109,29 +141,12 @@ def run_flume(dp, workdir, *, H=0.1, T=1.5, order=1, tmax=9.5, flume=None, gauge
             _set(wp, "flapaxis0", x=0, y=-1, z=0)
             _set(wp, "flapaxis1", x=0, y=1, z=0)
         if flume != FLUME:
-            mains = root.find("casedef/geometry/commands/mainlist")
-            boxes = mains.findall("drawbox")
-            boxes[0].find("size").set("x", repr(flume + 0.3))
-            fb = mains.find("fillbox")
-            fb.set("x", repr(flume / 2))
-            fb.find("size").set("x", repr(flume))
-            root.find("casedef/geometry/definition/pointmax").set("x", repr(flume + 0.5))
+            _set_flume_length(root, flume)
         if gauges is not None:
             _set_gauges(root, gauges)
 
     tag = tag or f"{paddle}_dp{dp:g}_H{H:g}_T{T:g}_o{order}{'_awas' if awas else ''}_t{tmax:g}"
-    done = Path(workdir) / tag / "Run.done"
-    if reuse and done.exists():
-        wall, npart = done.read_text().split()
-        return Path(workdir) / tag, float(wall), {"np": int(npart), "reused": True}
-    out = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 0.5},
-                  xml_edit=edit)
-    t0 = time.perf_counter()
-    run = Run(out, threads=threads, progress=False, log=log)
-    summary = run.run()
-    wall = time.perf_counter() - t0
-    (out / "Run.done").write_text(f"{wall:.3f} {summary['np']}\n")
-    return out, wall, summary
+    return _run_once(workdir, tag, dp, tmax, 0.5, edit, threads, reuse, log)
 
 
 def _run_flume_kw(kw):
@@ -268,38 +283,15 @@ def spectrum_check(dp=0.04, workdir="validate_waves", threads=None, Hs=0.1, Tp=1
             wp.remove(c)
         wp.append(etree.fromstring(SPECTRUM_PADDLE.format(depth=DEPTH, Hs=Hs, Tp=Tp, gamma=gamma, n=200, seed=seed,
                                                           ramp=ramp)))
-        special = root.find("execution/special")
-        zone_el = etree.SubElement(etree.Element("damping"), "dampingzone")
-        special.insert(0, zone_el.getparent())
-        _set(zone_el, "limitmin", x=zone[0], y=0, z=0)
-        _set(zone_el, "limitmax", x=zone[1], y=0, z=0)
-        _set(zone_el, "overlimit", value=zone[2])
-        _set(zone_el, "redumax", value=zone[3])
-        mains = root.find("casedef/geometry/commands/mainlist")
-        boxes = mains.findall("drawbox")
-        boxes[0].find("size").set("x", repr(flume + 0.3))
-        fb = mains.find("fillbox")
-        fb.set("x", repr(flume / 2))
-        fb.find("size").set("x", repr(flume))
-        root.find("casedef/geometry/definition/pointmax").set("x", repr(flume + 0.5))
+        _add_damping(root, zone)
+        _set_flume_length(root, flume)
         _set_gauges(root, xs)
 
     tag = f"spectrum_dp{dp:g}_Hs{Hs:g}_Tp{Tp:g}_g{gamma:g}_s{seed}_p{periods}"
-    od = Path(workdir) / tag
-    done = od / "Run.done"
     out(f"spectrum check: JONSWAP Hs {Hs} m, Tp {Tp} s, gamma {gamma}, h {DEPTH} m, seed {seed}; damping zone x "
         f"{zone[0]:g} .. {flume:g} m; gauges {xs[0]:g} .. {xs[-1]:g} m; record {t0:.1f} .. {tmax:.1f} s "
         f"({periods} Tp); dp {dp:g}")
-    if done.exists():
-        wall, npart = done.read_text().split()
-        wall, s = float(wall), {"np": int(npart)}
-    else:
-        od = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 1.0},
-                     xml_edit=edit)
-        t_start = time.perf_counter()
-        s = Run(od, threads=threads, progress=False, log=lambda *a: None).run()
-        wall = time.perf_counter() - t_start
-        done.write_text(f"{wall:.3f} {s['np']}\n")
+    od, wall, s = _run_once(workdir, tag, dp, tmax, 1.0, edit, threads)
     g = read_gauges(od)
     rows = []
     fp = 1.0 / Tp
@@ -359,30 +351,13 @@ def focused_check(dp=0.02, workdir="validate_waves", threads=None, Hs=0.05, Tp=1
         for c in list(wp):
             wp.remove(c)
         wp.append(etree.fromstring(FOCUSED_PADDLE.format(depth=DEPTH, Hs=Hs, Tp=Tp, xf=xf, pre=fpretime)))
-        special = root.find("execution/special")
-        zone_el = etree.SubElement(etree.Element("damping"), "dampingzone")
-        special.insert(0, zone_el.getparent())
-        _set(zone_el, "limitmin", x=zone[0], y=0, z=0)
-        _set(zone_el, "limitmax", x=zone[1], y=0, z=0)
-        _set(zone_el, "overlimit", value=zone[2])
-        _set(zone_el, "redumax", value=zone[3])
+        _add_damping(root, zone)
         _set_gauges(root, xs)
 
     tag = f"focused_dp{dp:g}_Hs{Hs:g}_Tp{Tp:g}_xf{xf:g}_pre{fpretime:g}"
-    od = Path(workdir) / tag
-    done = od / "Run.done"
     out(f"focused check: NewWave group, Hs {Hs} m, Tp {Tp} s (Lp {Lp:.3f} m), linear crest {m.crest:.4f} m at x = "
         f"{xf:g} m, t = {m.t_focus:.3f} s; gauges {xs[0]:g} .. {xs[-1]:g} m; damping zone from {zone[0]:g} m; dp {dp:g}")
-    if done.exists():
-        wall, npart = done.read_text().split()
-        wall, s = float(wall), {"np": int(npart)}
-    else:
-        od = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 0.5},
-                     xml_edit=edit)
-        t_start = time.perf_counter()
-        s = Run(od, threads=threads, progress=False, log=lambda *a: None).run()
-        wall = time.perf_counter() - t_start
-        done.write_text(f"{wall:.3f} {s['np']}\n")
+    od, wall, s = _run_once(workdir, tag, dp, tmax, 0.5, edit, threads)
     g = read_gauges(od)
     gx = np.array(list(g))
     crest = np.array([float(e.max()) for _, e in g.values()])
@@ -574,18 +549,8 @@ def run_solitary(dp, workdir, *, H=0.1, theory=2, tmax=8.0, gauges=(1.5, 2.0, 3.
         wp.append(etree.fromstring(SOLITARY_PADDLE.format(theory=theory, depth=DEPTH, H=H)))
         _set_gauges(root, gauges)
 
-    tag = f"solitary_dp{dp:g}_H{H:g}_th{theory}_t{tmax:g}"
-    done = Path(workdir) / tag / "Run.done"
-    if reuse and done.exists():
-        wall, npart = done.read_text().split()
-        return Path(workdir) / tag, float(wall), {"np": int(npart), "reused": True}
-    out = prepare(TEMPLATE, Path(workdir), tag, dp=dp, parameters={"TimeMax": tmax, "TimeOut": 0.5},
-                  xml_edit=edit)
-    t0 = time.perf_counter()
-    summary = Run(out, threads=threads, progress=False, log=log).run()
-    wall = time.perf_counter() - t0
-    (out / "Run.done").write_text(f"{wall:.3f} {summary['np']}\n")
-    return out, wall, summary
+    return _run_once(workdir, f"solitary_dp{dp:g}_H{H:g}_th{theory}_t{tmax:g}", dp, tmax, 0.5, edit, threads, reuse,
+                     log)
 
 
 def analyse_solitary(g, motion, flume=FLUME):
