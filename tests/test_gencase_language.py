@@ -92,7 +92,6 @@ def test_check_lists_every_problem_at_once(tmp_path):
     code, out, err = sph("gencase", "--check", p)
     assert code == 2
     lines = out.splitlines()
-    line_of = {t: i + 1 for i, t in enumerate(text.splitlines()) for t in [t]}
     got = "\n".join(lines)
     assert "not supported:" in got and "drawellipsoid is not supported yet" in got
     assert "zz=" in got and "did you mean" in got
@@ -105,7 +104,6 @@ def test_check_lists_every_problem_at_once(tmp_path):
             assert f"{p.name}:" in ln                        # every one names the file and its line
     assert "problems block gencase" in err and err.count("\n") == 1
     assert not (tmp_path / "out").exists()
-    del line_of
 
 
 def test_check_ok_case_exit_0_and_writes_nothing(tmp_path):
