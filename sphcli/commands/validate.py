@@ -128,7 +128,9 @@ def stiff_cmd(dp, outdir, threads):
                                       "awas: wall + AWAS; damping: wall + damping zone, reflection; solitary: "
                                       "piston_solitary height, celerity, tail; flap: flap vs piston H and L; spectrum: "
                                       "JONSWAP Hm0, Tp, band energy; focused: NewWave group place, time, crest")
-def waves_cmd(dps, outdir, threads, check):
+@click.option("--periods", type=int, default=60, show_default=True,
+              help="spectrum: peak periods of record (the issue asks for 150, or several seeds)")
+def waves_cmd(dps, outdir, threads, check, periods):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
     out = Path(outdir)
@@ -162,7 +164,8 @@ def waves_cmd(dps, outdir, threads, check):
         report("flap", rows, ["paddle", "dp", "H_over_dp", "np", "wall", "H", "H_err", "L", "L_theory", "L_err",
                               "reflection", "ngauges"], waves.plot_hl, rows)
     if check in ("spectrum", "all"):
-        res = waves.spectrum_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo)
+        res = waves.spectrum_check(dp=(dps or (0.04,))[0], workdir=work, threads=threads, out=click.echo,
+                                   periods=periods)
         report("spectrum", [dict(r, dp=res["dp"], np=res["np"], wall=res["wall"], Hs=res["Hs"], Tp_target=res["Tp"])
                             for r in res["rows"]],
                ["dp", "np", "wall", "x", "Hm0", "Hs", "Tp", "Tp_target", "Tm01", "Tm02", "H13", "Hmax", "n_waves"],
