@@ -76,3 +76,18 @@ def test_mkorient_other_than_identity_is_refused_by_name(tmp_path):
         load_case_def(_with_mkorient(tmp_path, "Yxz"))
     assert "<mkorientfluid orient=\"Yxz\">" in str(e.value) and "not supported" in str(e.value)
     assert load_case_def(_with_mkorient(tmp_path, "Xyz")).mkconfig.fluidcount == 9
+
+
+def test_hash_and_underscore_parameter_keys_are_off(tmp_path):
+    # DualSPHysics switches a parameter off with a leading '#' (its own examples do) or '_'; a misspelled key
+    # without either is still an error
+    text = PISTON_CASE.read_text()
+    anchor = '<parameter key="TimeMax"'
+    assert anchor in text
+    src = tmp_path / "Keys_Def.xml"
+    src.write_text(text.replace(anchor, '<parameter key="#Visco" value="nonsense" />\n'
+                                        '<parameter key="_Shifting" value="3" />\n' + anchor, 1))
+    assert load_case_def(src).parameters["Visco"] != "nonsense"
+    src.write_text(text.replace(anchor, '<parameter key="Visko" value="0.1" />\n' + anchor, 1))
+    with pytest.raises(CaseError, match="unknown parameter 'Visko'"):
+        load_case_def(src)

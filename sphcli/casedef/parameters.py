@@ -138,8 +138,8 @@ def parse_parameters(elem, ctx: Ctx, *, require: bool = True):
             key = c.get("key")
             if key is None:
                 raise ctx.error(c, "missing attribute 'key'")
-            if key.startswith("_"):
-                continue            # commented out, DualSPHysics convention
+            if key.startswith(("_", "#")):
+                continue            # switched off: DualSPHysics's conventions ("_Key" and "#Key")
             spec = PARAMETERS.get(key)
             if spec is None:
                 raise ctx.error(c, f"unknown parameter {key!r}{nearest(key, PARAMETERS)}")
