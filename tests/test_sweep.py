@@ -39,7 +39,7 @@ BASE = f'case = "{DAMBREAK}"\ndrop = ["execution/special"]\n'
     (BASE + "[set]\ngravity = 9.81\n", "set.gravity", "cannot be swept"),
     (BASE + "[set]\nTimeMax = 1\n[grid]\nTimeMax = [1, 2]\n", "grid.TimeMax", "also in [set]"),
     (BASE + "metrics = [\"front\"]\n", "metrics[0]", "unknown metric 'front'"),
-    (BASE + "metrics = [\"ciem_Ev\"]\n", "metrics[0]", "not implemented"),
+    (BASE + "metrics = [\"ciem_Ev_measured\"]\n", "metrics[0]", "not shipped"),
     (BASE + "metrics = [\"dambreak_front_ko\"]\npareto = \"dambreak_front_mm\"\n", "pareto", "not one of"),
     (BASE + "threads = 0\n", "threads", ">= 1"),
     (BASE + "time_limit = -1\n", "time_limit", "seconds > 0"),

@@ -7,7 +7,9 @@ an old one. Runs with a DONE.json (or a FAILED.json, unless ``retry_failed``) ar
 no cluster is started. Without a scheduler address the cluster is a LocalCluster of worker processes, one task at a
 time each, as many as the cores hold runs of ``threads`` threads. With one, the scheduler's workers must see the
 sweep folder at the same path (a shared file system) and have sphcli installed; start them with ``--nthreads 1``
-so that each runs one simulation at a time.
+so that each runs one simulation at a time. Cross-run metrics (E_v against the reference run,
+:mod:`sphcli.sweep.crossrun`) are not sent with the tasks: the engine scores them here once every task has
+finished, from the run folders, each time the sweep is run (so a re-run after a new reference or window rescores).
 """
 from __future__ import annotations
 
@@ -26,7 +28,8 @@ from lxml import etree
 
 from sphcli.errors import UserError
 from sphcli.io.atomic import atomic_path
-from sphcli.sweep import report
+from sphcli.sweep import crossrun, report
+from sphcli.sweep.metrics import crossrun_names, per_run_names
 from sphcli.sweep.spec import SweepSpec, kind_of
 from sphcli.sweep.task import PROJECT_ROOT, execute_run, read_result, run_stats
 
@@ -107,7 +110,7 @@ def prepare(spec: SweepSpec) -> list[dict]:
                     with atomic_path(run_dir / f.name) as tmp:
                         shutil.copyfile(f, tmp)
         tasks.append({"run_id": run_id, "run_dir": str(run_dir), "case_name": case_name, "params": rs.params,
-                      "metrics": spec.metrics, "threads": spec.threads, "time_limit": spec.time_limit})
+                      "metrics": per_run_names(spec.metrics), "threads": spec.threads, "time_limit": spec.time_limit})
     return tasks
 
 
@@ -156,16 +159,23 @@ def run_sweep(spec: SweepSpec, *, scheduler=None, workers=None, retry_failed=Fal
         f"{len(todo)} to run" + (f" ({spec.threads} thread{'s' * (spec.threads > 1)} each)" if todo else ""))
     if todo:
         _run_tasks(todo, results, len(tasks), scheduler, workers, spec.threads, progress, log)
-    ordered = [results[t["run_id"]] for t in tasks]
+    ordered = [dict(results[t["run_id"]], metrics=dict(results[t["run_id"]].get("metrics", {}))) for t in tasks]
+    cross = crossrun_names(spec.metrics)
+    notes, reference = [], None
+    if cross:
+        reference = tasks[spec.reference_index]["run_id"]
+        notes = crossrun.score(ordered, [t["run_dir"] for t in tasks], cross, spec.reference_index, spec.ev, log)
     csv_path = spec.out / "sweep.csv"
-    report.write_csv(ordered, spec.metrics, spec.pareto, csv_path)
+    report.write_csv(ordered, spec.metrics, spec.pareto, csv_path, reference=reference)
     png = None
     if spec.pareto:
         png = spec.out / "sweep_pareto.png"
-        report.plot_pareto(ordered, spec.pareto, spec.varied, png)
+        report.plot_pareto(ordered, spec.pareto, spec.varied, png,
+                           reference=reference if spec.pareto in cross else None)
     ran = sum(1 for r in ordered if not r.get("skipped"))
     return {"results": ordered, "ran": ran, "skipped": len(ordered) - ran,
-            "failed": sum(1 for r in ordered if r.get("status") != "done"), "csv": csv_path, "png": png}
+            "failed": sum(1 for r in ordered if r.get("status") != "done"), "csv": csv_path, "png": png,
+            "notes": notes}
 
 
 def _run_tasks(todo, results, total, scheduler, workers, threads, progress, log):

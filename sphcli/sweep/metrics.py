@@ -5,6 +5,8 @@ Pareto plot puts it against wall time). Metrics of one family share one analysis
 come from one fit), so a family is a function ``run folder -> {metric: value}`` and each name points at its key.
 A new metric: write the family function over the validation or analysis code that computes it (no copy of it here)
 and add its names to :data:`METRICS`. A name in :data:`NOT_IMPLEMENTED` is refused with its reason.
+A cross-run metric (``crossrun=True``: E_v against the sweep's reference run) is not computed by the run's task but by
+the engine once every task has finished (:mod:`sphcli.sweep.crossrun`); its ``family`` is None.
 """
 from __future__ import annotations
 
@@ -57,8 +59,9 @@ def _piston(run_dir: Path) -> dict:
 
 @dataclass(frozen=True)
 class Metric:
-    family: Callable[[Path], dict]
+    family: Callable[[Path], dict] | None
     description: str
+    crossrun: bool = False
 
 
 METRICS: dict[str, Metric] = {
@@ -71,13 +74,29 @@ METRICS: dict[str, Metric] = {
     "hydrostatic_vmax": Metric(_hydrostatic, "hydrostatic tank, largest fluid speed / sqrt(g H), last part"),
     "piston_H_err": Metric(_piston, "piston flume, |H / H_target - 1| of the incident wave (in-run SWL gauges)"),
     "piston_L_err": Metric(_piston, "piston flume, |L / L_linear - 1| of the incident wave (in-run SWL gauges)"),
+    "ciem_Ev": Metric(None, "cross-run: Altomare et al. (2023) App. B E_v = int |V - V_ref| dx / int |V_ref| dx, V(x) "
+                      "the vertical mean of the time-averaged u at the in-run velocity gauges (CIEM: x 49-64 m, "
+                      "below the trough), V_ref the sweep's reference run (finest dp or `reference`), not "
+                      "measurements; [ev] period, t0 (12 s), nwaves, x", crossrun=True),
+    "ciem_Ev_error": Metric(None, "cross-run: the same, mean_x |V - V_ref| [m/s] (the tables' 'Error')",
+                            crossrun=True),
 }
 
 NOT_IMPLEMENTED = {
-    "ciem_Ev": "the E_v velocity-profile error of Altomare et al. (2023) Appendix B is not implemented yet (it "
-               "needs the finest run of the sweep as its reference, a score across runs, not of one run): use the "
-               "spec without it, or score the runs with cases/ciem_flume's figures",
+    "ciem_Ev_measured": "E_v against the CIEM measured velocity profiles (the paper's own score) needs the "
+                        "measurements, which are not shipped (available on request, van der Zanden et al. 2018): "
+                        "use ciem_Ev, scored against the sweep's finest run",
 }
+
+
+def crossrun_names(names) -> list[str]:
+    """The cross-run metrics among ``names`` (spec order)."""
+    return [n for n in names if METRICS[n].crossrun]
+
+
+def per_run_names(names) -> list[str]:
+    """The metrics among ``names`` that a run's task computes."""
+    return [n for n in names if not METRICS[n].crossrun]
 
 
 def check_metric(name: str) -> str | None:
@@ -94,7 +113,7 @@ def compute(names, run_dir) -> dict:
     """{name: value} for the metrics ``names`` of a finished run (each family computed once)."""
     run_dir = Path(run_dir)
     cache, out = {}, {}
-    for name in names:
+    for name in per_run_names(names):
         family = METRICS[name].family
         if family not in cache:
             with warnings.catch_warnings():      # a run too short for the metric gives NaN, said in the table

@@ -43,14 +43,16 @@ def param_keys(results) -> list[str]:
     return keys
 
 
-def write_csv(results, metrics, pareto_metric, path):
-    """One row per run: id, status, parameters, run statistics, metrics, Pareto membership, failure reason."""
+def write_csv(results, metrics, pareto_metric, path, reference=None):
+    """One row per run: id, status, parameters, run statistics, metrics, Pareto membership, failure reason; with a
+    cross-run metric also ``reference`` (1 on the run the cross-run metrics compare with: not measurements)."""
     params = param_keys(results)
     done = [r.get("status") == "done" for r in results]
     front = pareto_front([r.get("wall_s") if d else None for r, d in zip(results, done)],
                          [r.get("metrics", {}).get(pareto_metric) if d else None for r, d in zip(results, done)]) \
         if pareto_metric else [False] * len(results)
-    head = ["run_id", "status", *params, *STAT_KEYS, *metrics, "pareto", "reason"]
+    head = ["run_id", "status", *params, *STAT_KEYS, *metrics, "pareto", *(["reference"] if reference else []),
+            "reason"]
     with atomic_path(path) as tmp:
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)
@@ -59,12 +61,14 @@ def write_csv(results, metrics, pareto_metric, path):
                 m = r.get("metrics", {})
                 w.writerow([r["run_id"], r.get("status", "?"), *[_value(r["params"].get(k)) for k in params],
                             *[_value(r.get(k)) for k in STAT_KEYS], *[_value(m.get(k)) for k in metrics],
-                            int(on_front), r.get("reason", "")])
+                            int(on_front), *([int(r["run_id"] == reference)] if reference else []),
+                            r.get("reason", "")])
 
 
-def plot_pareto(results, metric: str, varied: list[str], path):
+def plot_pareto(results, metric: str, varied: list[str], path, reference=None):
     """Error against wall time, one panel per varied parameter (one series per value), the Pareto front dashed and
-    its runs ringed. Only finished runs with a finite metric are drawn."""
+    its runs ringed. Only finished runs with a finite metric are drawn. ``reference``: the run id a cross-run metric
+    compares with (marked; it scores 0 by construction, and the axis says it is not measurements)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -91,9 +95,13 @@ def plot_pareto(results, metric: str, varied: list[str], path):
                     mec="k", ms=11)
         if walls and min(walls) > 0 and max(walls) > 10 * min(walls):
             ax.set_xscale("log")
+        ref = [r for r in runs if reference is not None and r["run_id"] == reference]
+        if ref:
+            ax.plot([ref[0]["wall_s"]], [ref[0]["metrics"][metric]], "k*", ms=12, label="reference run")
         ax.set_xlabel("wall time of the run [s]")
-        ax.set_ylabel(metric)
-        ax.set_title(f"{metric} against run time" + ("" if key is None else f" (by {key})"), fontsize=10)
+        ax.set_ylabel(metric + ("" if reference is None else " vs the reference run"))
+        ax.set_title(f"{metric} against run time" + ("" if key is None else f" (by {key})")
+                     + ("" if reference is None else f"\nreference {reference} (not measurements)"), fontsize=10)
         if runs:
             ax.legend(fontsize=8)
         else:
@@ -121,5 +129,6 @@ def summary_lines(res: dict, metrics) -> list[str]:
         lines.append(line)
     lines.append(f"{res['ran']} run now, {res['skipped']} finished before, {res['failed']} failed"
                  + (" (reasons in runs/<run_id>/FAILED.json and sweep.csv)" if res["failed"] else ""))
+    lines += res.get("notes", [])[:1]
     lines.append(f"wrote {res['csv']}" + (f" and {res['png']}" if res["png"] else " (no metric: no Pareto plot)"))
     return lines

@@ -10,6 +10,8 @@
     threads = 1                     # numba threads per run (default 1)
     time_limit = 600                # seconds per run, gencase + run (default: none)
     out = "sweep_dambreak"          # the sweep folder, relative to the spec (default: the spec's name)
+    reference = {dp = 0.02}         # cross-run metrics (ciem_Ev): the reference run (default: the smallest dp)
+    ev = {t0 = 12, x = [49, 64]}    # ciem_Ev's window: period (default the case's piston), t0, nwaves; x range
 
     [set]                           # every run
     TimeMax = 0.5
@@ -45,7 +47,7 @@ except ModuleNotFoundError:          # Python 3.10
     import tomli as tomllib
 
 TOP_KEYS = ("case", "maker", "maker_args", "maker_output", "drop", "metrics", "pareto", "threads", "time_limit",
-            "out", "set", "grid", "runs")
+            "out", "set", "grid", "runs", "reference", "ev")
 # constants with more than a `value` attribute: not a single number to sweep
 _NOT_SWEEPABLE = {"lattice": "bound= and fluid= attributes", "gravity": "x, y and z attributes",
                   "eps": "ignored by the solver (deprecated in DualSPHysics)"}
@@ -73,6 +75,8 @@ class SweepSpec:
     time_limit: float | None
     out: Path
     runs: list               # list[RunSet]
+    reference_index: int | None = None     # the cross-run metrics' reference run (index in runs)
+    ev: object = None                      # sphcli.sweep.crossrun.EvWindow when a cross-run metric is asked for
 
     @property
     def varied(self) -> list[str]:
@@ -264,7 +268,52 @@ def load_spec(path, out: str | os.PathLike | None = None) -> SweepSpec:
         if key not in seen:
             seen.add(key)
             unique.append(r)
+    reference_index, ev = _crossrun(path, data, metrics, unique)
     return SweepSpec(path=path, case=case, maker=maker, maker_args=maker_args, maker_output=maker_output,
                      drop=[d.strip("/") for d in drop], metrics=list(metrics), pareto=pareto or
                      (metrics[0] if metrics else None), threads=threads,
-                     time_limit=None if time_limit is None else float(time_limit), out=out_dir, runs=unique)
+                     time_limit=None if time_limit is None else float(time_limit), out=out_dir, runs=unique,
+                     reference_index=reference_index, ev=ev)
+
+
+def _number(spec_path, key, value, what):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise _fail(spec_path, key, f"expected {what}, got {value!r}")
+    return float(value)
+
+
+def _crossrun(path, data, metrics, runs):
+    """(reference run index, EvWindow) for the cross-run metrics, or (None, None) without any; `reference` and
+    `ev` without a cross-run metric are refused (they would be ignored)."""
+    from sphcli.sweep.crossrun import EV_KEYS, EV_T0, EvWindow, select_reference
+    from sphcli.sweep.metrics import crossrun_names
+    cross = crossrun_names(metrics)
+    if not cross:
+        for key in ("reference", "ev"):
+            if key in data:
+                raise _fail(path, key, "only goes with a cross-run metric (ciem_Ev, ciem_Ev_error) in metrics")
+        return None, None
+    table = _get(path, data, "reference", (dict,), "a table of parameter = value, e.g. {dp = 0.1}", {})
+    reference = {name: _check_value(path, f"reference.{name}", name, v) for name, v in table.items()}
+    index = select_reference([r.params for r in runs], reference, path)
+    ev = _get(path, data, "ev", (dict,), "a table such as {t0 = 12, x = [49, 64]}", {})
+    for key in ev:
+        if key not in EV_KEYS:
+            raise _fail(path, f"ev.{key}", f"unknown key{nearest(key, EV_KEYS)}; expected {', '.join(EV_KEYS)}")
+    period = None if "period" not in ev else _number(path, "ev.period", ev["period"], "a wave period [s] > 0")
+    if period is not None and period <= 0:
+        raise _fail(path, "ev.period", f"expected a wave period [s] > 0, got {ev['period']!r}")
+    t0 = EV_T0 if "t0" not in ev else _number(path, "ev.t0", ev["t0"], "a start time [s] >= 0")
+    if t0 < 0:
+        raise _fail(path, "ev.t0", f"expected a start time [s] >= 0, got {ev['t0']!r}")
+    nwaves = ev.get("nwaves")
+    if nwaves is not None and (isinstance(nwaves, bool) or not isinstance(nwaves, int) or nwaves < 1):
+        raise _fail(path, "ev.nwaves", f"expected a whole number of periods >= 1, got {nwaves!r}")
+    x = ev.get("x")
+    if x is not None:
+        if not isinstance(x, list) or len(x) != 2:
+            raise _fail(path, "ev.x", f"expected [xmin, xmax] in metres, got {x!r}")
+        x = tuple(_number(path, "ev.x", v, "[xmin, xmax] in metres") for v in x)
+        if not x[0] < x[1]:
+            raise _fail(path, "ev.x", f"expected xmin < xmax, got {list(ev['x'])!r}")
+    return index, EvWindow(period, t0, nwaves, x)
