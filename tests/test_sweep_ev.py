@@ -123,7 +123,7 @@ def test_the_ciem_appendix_b_spec_expands_and_validates():
     assert len(spec.runs) == 19 and spec.metrics[:2] == ["ciem_Ev", "ciem_Ev_error"]
     ref = spec.runs[spec.reference_index].params
     assert ref["dp"] == 0.1 and ref["Visco"] == 0.028 and ref["ViscoTreatment"] == 1 and ref["coefh"] == 1.3
-    assert spec.ev == EvWindow(None, 12.0, None, (49.0, 64.0))
+    assert spec.ev == EvWindow(None, 11.9, None, (49.0, 64.0))
 
 
 DAMBREAK = template("dambreak2d").as_posix()

@@ -12,7 +12,9 @@ request", van der Zanden et al. 2018). What they are computed on:
 * time window: the time average of the horizontal velocity u over N whole wave periods after ``t0``
   (:func:`sphcli.analysis.averaging.time_average`); T is the case's piston wave period unless ``[ev] period`` is
   given, t0 = 12 s by default (the 2-period ramp; the Makefile's T0) and N the whole periods the reference has
-  after t0 (4 in a 36 s run), the same window for every run. The paper averages 23 periods after 60 s of 200 s.
+  after t0, the same window for every run. The gauges' last sample comes one output interval before TimeMax
+  (~35.975 s in a 36 s run), so the CIEM spec takes t0 = 11.9 s: 4 periods, 11.9-35.9 s. The paper averages 23
+  periods after 60 s of 200 s.
 * profiles: u_mean(x, z) per point, written to ``EvProfiles.csv`` in the run folder (``sph analyse profiles``'s
   columns, so ``sph analyse ev RUN/EvProfiles.csv REF/EvProfiles.csv`` gives the same numbers).
 * E_v: V(x) = the vertical mean of u_mean over the points at x (:func:`sphcli.analysis.fields.vertical_average`),
