@@ -99,7 +99,7 @@ def time_averaged_profiles(run_dir, window: EvWindow, names=None) -> Profiles:
     missing = [n for n in names if n not in found]
     if missing:
         raise UserError(f"{VEL_PREFIX}{missing[0]}.csv is missing ({len(missing)} of the reference run's "
-                        f"{len(names)} velocity gauges are): the run must have the reference's gauges",
+                        f"{len(names)} velocity gauges missing): E_v compares the run's gauges with the reference's",
                         file=str(run_dir))
     period = window.period if window.period is not None else _case_period(run_dir)
     x, z, u, w, nwaves = [], [], [], [], window.nwaves
