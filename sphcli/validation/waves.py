@@ -300,16 +300,20 @@ def spectrum_check(dp=0.04, workdir="validate_waves", threads=None, Hs=0.1, Tp=1
     for x, (t, eta) in g.items():
         st = irregular_stats(t, eta, t0, tmax)
         rows.append(dict(x=x, **{k: st[k] for k in ("Hm0", "Tp", "Tm01", "Tm02", "H13", "Hmax", "n_waves")}))
-        S_acc = st["S"] if S_acc is None else S_acc + st["S"]
-        f = st["f"]
+        # the band energies need a fine frequency step (0.2 fp bands): two half-record segments, summed over bands
+        n = int(np.sum((t >= t0) & (t <= tmax)))
+        fine = irregular_stats(t, eta, t0, tmax, nperseg=max(64, n // 2))
+        S_acc = fine["S"] if S_acc is None else S_acc + fine["S"]
+        f = fine["f"]
     S_mean = S_acc / len(g)
     trap = np.trapezoid if hasattr(np, "trapezoid") else np.trapz
     band_err = []
     for lo, hi in bands:
         sel = (f >= lo * fp) & (f <= hi * fp)
         ff = np.linspace(lo * fp, hi * fp, 200)
-        band_err.append(float(trap(S_mean[sel], f[sel]) / trap(spectrum_density(ff, Hs, Tp, gamma), ff)
-                              * (ff[-1] - ff[0]) / (f[sel][-1] - f[sel][0]) - 1) if sel.sum() > 1 else math.nan)
+        df = f[1] - f[0]
+        band_err.append(float(S_mean[sel].sum() * df / trap(spectrum_density(ff, Hs, Tp, gamma), ff)
+                              * (hi - lo) * fp / (sel.sum() * df) - 1) if sel.sum() > 1 else math.nan)
     hm0 = float(np.mean([r["Hm0"] for r in rows]))
     tpm = float(np.mean([r["Tp"] for r in rows]))
     res = {"dp": dp, "np": s["np"], "wall": wall, "Hs": Hs, "Tp": Tp, "periods": periods, "rows": rows,
