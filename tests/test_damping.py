@@ -28,7 +28,10 @@ def _cfg(step, damping=(), gravity=(0.0, 0.0, 0.0)):
     h = 1.3 * np.sqrt(2) * DP
     c0 = 20.0
     b = c0 ** 2 * 1000 / 7
-    return SolverConfig(choices=Choices(dim=2, step=step), dp=DP, h=h, c0=c0, rhop0=1000.0, gamma=7.0, b=b,
+    # Fourtakas DDT: the dam break's and the piston flume's compiled loops (no extra compilation in the suite); with
+    # no gravity its hydrostatic term is 0 and equal densities give no diffusion, so the translation stays exact
+    return SolverConfig(choices=Choices(dim=2, step=step, ddt="fourtakas"), dp=DP, h=h, c0=c0, rhop0=1000.0,
+                        gamma=7.0, b=b,
                         gravity=gravity, massfluid=1000 * DP ** 2, massbound=1000 * DP ** 2,
                         domain_min=(-1.0, 0.0, -1.0), domain_max=(3.0, 0.0, 2.0), damping=tuple(damping))
 

@@ -2,7 +2,7 @@
 #
 #   make                      # DP 0.1, TMAX 24 s (4 periods; 1.9e4 particles, 6.5e4 steps: ~20-25 min on 2 cores)
 #   make DP=0.05 TMAX=60      # finer / longer; the paper: DP=0.01 TMAX=200 T0=60 (1.44e6 particles: not on 2 cores)
-#   make smoke                # CI: dp 0.2, 1 s simulated, checks that every CSV and PNG appears (~1-2 min)
+#   make smoke                # CI: dp 0.2, 0.5 s simulated, checks that every CSV and PNG appears (~1 min)
 #
 # Outputs in $(OUT): ciem_BedWaveHeight.png (bed, H(x), crest/trough envelopes, breaking region),
 # ciem_PhaseEta.png (phase-averaged eta at the named gauges), ciem_VelProfiles.png (time-averaged velocity,
@@ -67,11 +67,11 @@ analyse: gauges measure
 	$(SPH) analyse filter $(OUT)/ciem_Press.csv --fcut $(FCUT) -o $(OUT)/ciem_PressFiltered
 	$(PY) $(HERE)figures.py $(OUT)/ciem --t0 $(T0) --period $(PERIOD)
 
-# CI: the whole chain at dp 0.2 for 1 s. PERIOD=0.5 only so the averaging commands have whole "periods" to work on
+# CI: the whole chain at dp 0.2 for 0.5 s. PERIOD=0.25 only so the averaging commands have whole "periods" to work on
 # (the numbers are meaningless at this length; the target checks that every file appears and is not empty).
 smoke:
 	rm -rf smoke_out
-	$(MAKE) -f $(HERE)Makefile DP=0.2 TMAX=1.0 TOUT=0.1 PERIOD=0.5 T0=0 FCUT=2 OUT=smoke_out all
+	$(MAKE) -f $(HERE)Makefile DP=0.2 TMAX=0.5 TOUT=0.05 PERIOD=0.25 T0=0 FCUT=4 OUT=smoke_out all
 	@for f in $(SMOKE_FILES); do test -s smoke_out/$$f || { echo "smoke: missing smoke_out/$$f"; exit 1; }; done
 	@echo "smoke: all $(words $(SMOKE_FILES)) files present"
 
