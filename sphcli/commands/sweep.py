@@ -6,7 +6,7 @@ import click
 
 
 @click.command("sweep")
-@click.argument("spec_path", metavar="SPEC.toml", type=click.Path(dir_okay=False))
+@click.argument("spec_path", metavar="SPEC.toml", type=click.Path(dir_okay=False), required=False)
 @click.option("--out", type=click.Path(file_okay=False), help="sweep folder (default: the spec's `out`, or the "
               "spec's name beside it)")
 @click.option("--scheduler", metavar="ADDRESS", help="a running dask scheduler (tcp://host:8786) instead of a "
@@ -30,6 +30,8 @@ def sweep_cmd(spec_path, out, scheduler, workers, threads, retry_failed, list_on
         for name, why in NOT_IMPLEMENTED.items():
             click.echo(f"{name:<24} (not implemented: {why})")
         return
+    if spec_path is None:
+        raise click.UsageError("give the sweep's SPEC.toml (or --list-metrics)")
     if scheduler and workers:
         raise click.UsageError("--workers sizes the LocalCluster; with --scheduler the scheduler's own workers run "
                                "the tasks: give one of the two")
