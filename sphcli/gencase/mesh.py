@@ -256,35 +256,46 @@ def _load_legacy_vtk(p: Path, polyselec) -> Geometry | None:
             if size and arr[0] == 0 and "OFFSETS" in tokens[pos + 3: pos + 4]:
                 return None
             pos += 3 + size
-            i = 0
-            for _ in range(ncell):
-                k = int(arr[i])
-                cell = [int(x) for x in arr[i + 1: i + 1 + k]]
-                i += 1 + k
-                if key == "POLYGONS":
-                    kind = "triangles" if k == 3 else "quads" if k == 4 else "otherpolys"
-                    if sel is None or kind in sel or "polygons" in sel:
-                        tris.extend(_fan(cell))
-                elif key == "TRIANGLE_STRIPS":
-                    if sel is None or "triangles" in sel or "polygons" in sel:
-                        tris.extend(_strip(cell))
-                elif key == "LINES":
-                    if sel is None or "lines" in sel:
-                        segs.extend(zip(cell[:-1], cell[1:]))
+            _add_cells(key, arr, ncell, sel, tris, segs)
         elif key in ("POINT_DATA", "CELL_DATA", "FIELD", "METADATA"):
             break
         else:
             raise GeometryError(f"{p}: unexpected keyword {tokens[pos]!r} in legacy VTK POLYDATA", file=str(p))
+    return _polydata_geometry(p, pts, tris, segs)
+
+
+
+def _add_cells(key, arr, ncell, sel, tris, segs):
+    """The cells of a legacy POLYDATA block (``n i0 .. i(n-1)`` per cell in ``arr``) as triangles (polygons fanned,
+    strips unrolled) and line segments, keeping the kinds ``sel`` (polyselec) asks for (None: all)."""
+    i = 0
+    for _ in range(ncell):
+        k = int(arr[i])
+        cell = [int(x) for x in arr[i + 1: i + 1 + k]]
+        i += 1 + k
+        if key == "POLYGONS":
+            kind = "triangles" if k == 3 else "quads" if k == 4 else "otherpolys"
+            if sel is None or kind in sel or "polygons" in sel:
+                tris.extend(_fan(cell))
+        elif key == "TRIANGLE_STRIPS":
+            if sel is None or "triangles" in sel or "polygons" in sel:
+                tris.extend(_strip(cell))
+        elif key == "LINES":
+            if sel is None or "lines" in sel:
+                segs.extend(zip(cell[:-1], cell[1:]))
+
+
+def _polydata_geometry(p, pts, tris, segs) -> Geometry:
+    """The Geometry of a legacy POLYDATA file once read, with its point indices checked."""
     if pts is None:
         raise GeometryError(f"{p}: no POINTS block", file=str(p))
     f = np.array(tris, dtype=np.int64).reshape(-1, 3)
-    s = np.array(segs, dtype=np.int64).reshape(-1, 2)
-    for arr, what in ((f, "polygon"), (s, "line")):
+    sg = np.array(segs, dtype=np.int64).reshape(-1, 2)
+    for arr, what in ((f, "polygon"), (sg, "line")):
         if arr.size and (arr.min() < 0 or arr.max() >= len(pts)):
             raise GeometryError(f"{p}: a {what} refers to point {int(arr.max())} but there are {len(pts)} points",
                                 file=str(p))
-    return Geometry(pts, f, s)
-
+    return Geometry(pts, f, sg)
 
 _VTK_TYPES = {"float": ">f4", "double": ">f8", "int": ">i4", "vtktypeint32": ">i4", "long": ">i8",
               "vtktypeint64": ">i8", "unsigned_int": ">u4", "short": ">i2", "unsigned_short": ">u2"}
@@ -341,34 +352,12 @@ def _load_legacy_vtk_binary(p: Path, raw: bytes, polyselec) -> Geometry | None:
                                     f"readable here; save it as ASCII legacy VTK, .vtp or .stl", file=str(p))
             pos = save
             arr = block(size, ">i4").astype(np.int64)
-            i = 0
-            for _ in range(ncell):
-                k = int(arr[i])
-                cell = arr[i + 1: i + 1 + k].tolist()
-                i += 1 + k
-                if key == "POLYGONS":
-                    kind = "triangles" if k == 3 else "quads" if k == 4 else "otherpolys"
-                    if sel is None or kind in sel or "polygons" in sel:
-                        tris.extend(_fan(cell))
-                elif key == "TRIANGLE_STRIPS":
-                    if sel is None or "triangles" in sel or "polygons" in sel:
-                        tris.extend(_strip(cell))
-                elif key == "LINES":
-                    if sel is None or "lines" in sel:
-                        segs.extend(zip(cell[:-1], cell[1:]))
+            _add_cells(key, arr, ncell, sel, tris, segs)
         elif key in ("POINT_DATA", "CELL_DATA", "FIELD", "METADATA"):
             break
         else:
             raise GeometryError(f"{p}: unexpected keyword {words[0]!r} in binary legacy VTK POLYDATA", file=str(p))
-    if pts is None:
-        raise GeometryError(f"{p}: no POINTS block", file=str(p))
-    f = np.array(tris, dtype=np.int64).reshape(-1, 3)
-    sg = np.array(segs, dtype=np.int64).reshape(-1, 2)
-    for arr, what in ((f, "polygon"), (sg, "line")):
-        if arr.size and (arr.min() < 0 or arr.max() >= len(pts)):
-            raise GeometryError(f"{p}: a {what} refers to point {int(arr.max())} but there are {len(pts)} points",
-                                file=str(p))
-    return Geometry(pts, f, sg)
+    return _polydata_geometry(p, pts, tris, segs)
 
 
 def _load_meshio(p: Path, polyselec) -> Geometry:
