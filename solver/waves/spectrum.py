@@ -29,6 +29,7 @@ Second-order generation (Barthel et al. 1983, Schaffer 1996) is not implemented.
 from __future__ import annotations
 
 import math
+from functools import cached_property
 
 import numpy as np
 
@@ -115,6 +116,12 @@ class SpectrumMotion:
         th = np.outer(tau, self.omega) + self.phase
         return np.sin(th) @ self.stroke_amp, (np.cos(th) * self.omega) @ self.stroke_amp
 
+    @cached_property
+    def _start_offset(self) -> float:
+        """The series' value at its start, taken off when there is no ramp so the paddle starts where drawn
+        (computed once, on first use: a subclass sets its phases in its own constructor)."""
+        return 0.0 if self.ramptime > 0 else float(self._series(self.serieini)[0][0])
+
     def _local(self, t):
         return min(float(t), self.t_end) - self.start
 
@@ -139,9 +146,7 @@ class SpectrumMotion:
         r, _, _ = ramp_factor(s, self.ramptime)
         r = r * self._end_factor(t)[0]
         x, _ = self._series(s + self.serieini)
-        x0, _ = self._series(self.serieini)
-        # without a ramp the series need not start at 0: offset so the paddle starts where it is drawn
-        return float(r * x[0] - (0.0 if self.ramptime > 0 else x0[0]))
+        return float(r * x[0] - self._start_offset)
 
     def velocity(self, t) -> float:
         s = self._local(t)
@@ -158,8 +163,7 @@ class SpectrumMotion:
         component strokes)."""
         ts = np.linspace(0.0, 200.0 * self.Tp, 40001) + self.serieini
         x, _ = self._series(ts)
-        x0 = 0.0 if self.ramptime > 0 else self._series(self.serieini)[0][0]
-        return float(np.abs(x - x0).max())
+        return float(np.abs(x - self._start_offset).max())
 
     def target_elevation(self, x, t):
         """Linear elevation the series aims at, at distance x [m] in front of the paddle's rest face."""
