@@ -50,7 +50,7 @@ def build_interaction(choices: Choices):
     shift_nobound = choices.shifting == "nobound"
     shift_nofixed = choices.shifting == "nofixed"
 
-    @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"})
+    @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"}, error_model="numpy")
     def fluid_forces(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, gradvel, tau,
                      shiftgrad, shiftdet, bound_obj):
         for i in nb.prange(nbound, n):
@@ -61,6 +61,7 @@ def build_interaction(choices: Choices):
             vi = vel[i, 1]
             wi = vel[i, 2]
             rhoi = rho[i]
+            irhoi = 1.0 / rhoi
             pi = press[i]
             ix, iy, iz = cell_coords(cell[i], g)
             axi = 0.0
@@ -109,7 +110,8 @@ def build_interaction(choices: Choices):
                             for wx in range(nwx):
                                 xa, xb, sx = pick_window(wx, x_lo, x_hi, xa1, xb1, xs1, xa2, xb2, xs2)
                                 j0, j1 = cell_row_range(cs, cz, cy, xa, xb, g)
-                                for j in range(j0, j1):
+                                for jj in range(j0, j1):
+                                    j = nb.uint64(jj)   # unsigned: no negative-index wraparound per load
                                     dx = xi - pos[j, 0] + sx
                                     dz = zi - pos[j, 2]
                                     dy = yi - pos[j, 1] + sy if three_d else 0.0
@@ -120,21 +122,22 @@ def build_interaction(choices: Choices):
                                         fy = f * dy
                                         fz = f * dz
                                         rhoj = rho[j]
+                                        irhoj = 1.0 / rhoj   # the pair's one division by rho_j
                                         ux = ui - vel[j, 0]
                                         uy = vi - vel[j, 1] if three_d else 0.0
                                         uz = wi - vel[j, 2]
-                                        prs = mj * (pi + press[j]) / (rhoi * rhoj)
+                                        prs = mj * (pi + press[j]) * (irhoi * irhoj)
                                         vx, vy, vz = visc(dx, dy, dz, ux, uy, uz, r2, fx, fy, fz, rhoi, rhoj, mj,
                                                           coef, C)
                                         axi += vx - prs * fx
                                         ayi += vy - prs * fy
                                         azi += vz - prs * fz
                                         dot = ux * dx + uy * dy + uz * dz
-                                        ari += mj * (ux * fx + uy * fy + uz * fz) / rhoj
+                                        ari += mj * (ux * fx + uy * fy + uz * fz) * irhoj
                                         vdt = max(vdt, -min(dot, 0.0) / (r2 + C.eta2))
                                         nbseen += side
                                         if use_ddt and side == 0:
-                                            ddti += ddt(dx, dy, dz, r2, f, rhoi, rhoj, mj / rhoj, C)
+                                            ddti += ddt(dx, dy, dz, r2, f, rhoi, rhoj, mj * irhoj, C)
                                         if shift:
                                             ignore = False
                                             if side == 1:
@@ -145,13 +148,13 @@ def build_interaction(choices: Choices):
                                             if ignore:
                                                 noshift = True
                                             else:
-                                                vj = mj / rhoj
+                                                vj = mj * irhoj
                                                 shx += vj * fx
                                                 shy += vj * fy
                                                 shz += vj * fz
                                                 shd -= vj * (dx * fx + dy * fy + dz * fz)
                                         if sps:
-                                            vj = -mj / rhoj
+                                            vj = -mj * irhoj
                                             g0 += ux * fx * vj
                                             g1 += (ux * fy + uy * fx) * vj
                                             g2 += (ux * fz + uz * fx) * vj
@@ -189,7 +192,7 @@ def build_interaction(choices: Choices):
                 gradvel[i, 4] = g4
                 gradvel[i, 5] = g5
 
-    @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"})
+    @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"}, error_model="numpy")
     def bound_forces(pos, vel, rho, cell, bstart, bend, fcs, g, C, ar, viscdt):
         for i in nb.prange(bstart, bend):
             xi = pos[i, 0]
@@ -210,7 +213,8 @@ def build_interaction(choices: Choices):
                         for wx in range(nwx):
                             xa, xb, sx = pick_window(wx, x_lo, x_hi, xa1, xb1, xs1, xa2, xb2, xs2)
                             j0, j1 = cell_row_range(fcs, cz, cy, xa, xb, g)
-                            for j in range(j0, j1):
+                            for jj in range(j0, j1):
+                                j = nb.uint64(jj)
                                 dx = xi - pos[j, 0] + sx
                                 dz = zi - pos[j, 2]
                                 dy = yi - pos[j, 1] + sy if three_d else 0.0
