@@ -6,7 +6,7 @@
 #
 # Outputs in $(OUT): ciem_BedWaveHeight.png (bed, H(x), crest/trough envelopes, breaking region),
 # ciem_PhaseEta.png (phase-averaged eta at the named gauges), ciem_VelProfiles.png (time-averaged velocity,
-# x = 49-64 m), ciem_MassTransport.png, ciem_Sxx.png (Eq. 9 and 10), ciem_PressFiltered.png (3 sensors), each with
+# x = 49-64 m), ciem_MassTransport.png (the paper's: flux above the trough, from the particles), ciem_Sxx.png (Eq. 9 and 10), ciem_PressFiltered.png (3 sensors), each with
 # its CSV; ciem_Figures.csv (figures.py: offshore H, H oscillation, L, plunging point, mass transport against the
 # paper's numbers). Averages use the whole periods after T0.
 DP ?= 0.1
@@ -25,7 +25,7 @@ HERE := $(dir $(abspath $(lastword $(MAKEFILE_LIST))))
 SMOKE_FILES = ciem_Elevation.csv ciem_ElevationNamed.csv ciem_Vel.csv ciem_Press.csv \
 	ciem_WaveHeight.csv ciem_WaveHeight.png ciem_BedWaveHeight.csv ciem_BedWaveHeight.png \
 	ciem_PhaseEta.csv ciem_PhaseEta.png ciem_VelProfiles.csv ciem_VelProfiles.png \
-	ciem_MassTransport.csv ciem_MassTransport.png ciem_Sxx.csv ciem_Sxx.png \
+	ciem_MassTransport.csv ciem_MassTransport.png ciem_MassTransportPoints.csv ciem_Sxx.csv ciem_Sxx.png \
 	ciem_PressFiltered.csv ciem_PressFiltered.png ciem_Figures.csv AWAS_mkbound1.csv
 
 .PHONY: all case gencase run gauges measure analyse smoke clean
@@ -42,7 +42,7 @@ $(OUT)/CaseCIEM.xml: $(OUT)/CaseCIEM_Def.xml
 
 run: $(OUT)/Run.done
 $(OUT)/Run.done: $(OUT)/CaseCIEM.xml
-	$(SPH) run $(OUT) --threads $(THREADS) --quiet
+	$(SPH) run $(OUT) --threads $(THREADS)
 	touch $@
 
 gauges: $(OUT)/ciem_Elevation.csv
@@ -61,7 +61,7 @@ analyse: gauges measure
 	$(SPH) analyse profiles $(OUT)/ciem_Vel.csv -T $(PERIOD) --t0 $(T0) --eta $(OUT)/ciem_Elevation.csv \
 		-o $(OUT)/ciem_VelProfiles
 	$(SPH) analyse masstransport $(OUT)/ciem_Vel.csv $(OUT)/ciem_Elevation.csv -T $(PERIOD) --t0 $(T0) \
-		--bedz $(HERE)bed_xz.csv -o $(OUT)/ciem_MassTransport
+		--bedz $(HERE)bed_xz.csv -o $(OUT)/ciem_MassTransportPoints
 	$(SPH) analyse sxx $(OUT)/ciem_Vel.csv $(OUT)/ciem_Elevation.csv -T $(PERIOD) --t0 $(T0) \
 		--bedz $(HERE)bed_xz.csv -o $(OUT)/ciem_Sxx
 	$(SPH) analyse filter $(OUT)/ciem_Press.csv --fcut $(FCUT) -o $(OUT)/ciem_PressFiltered

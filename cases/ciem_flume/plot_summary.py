@@ -23,12 +23,16 @@ def main(prefix):
     bed = read_table(HERE / "bed_xz.csv", need=("x", "z"))
     x = wh["x"]
     zb = np.interp(x, bed["x"], bed["z"])
-    write_table(f"{prefix}_BedWaveHeight.csv", ["x [m]", "bed z [m]", "H_mean [m]", "crest [m]", "trough [m]"],
-                [x, zb, wh["h_mean"], wh["crest"], wh["trough"]])
+    write_table(f"{prefix}_BedWaveHeight.csv", ["x [m]", "bed z [m]", "H_mean [m]", "crest [m]", "trough [m]",
+                                                 "dry_fraction"],
+                [x, zb, wh["h_mean"], wh["crest"], wh["trough"], wh.get("dry_fraction", np.zeros(len(x)))])
     plt, (fig, ax) = plt_figure(2, 1, figsize=(11, 6.5), sharex=True)
     for a in ax:
         a.axvspan(*BREAKING, color="orange", alpha=0.25, lw=0)
     ax[0].plot(x, wh["h_mean"], "k.-", label="H (zero up-crossing, mean)")
+    dry = wh.get("dry_fraction", np.zeros(len(x))) > 0      # gauges in the swash: no H (sph analyse waveheight)
+    if dry.any():
+        ax[0].plot(x[dry], np.zeros(dry.sum()), "x", color="0.5", label="gauge dry at times: no H")
     ax[0].set_ylabel("H [m]")
     ax[0].legend(loc="upper left")
     ax[0].set_title("CIEM barred beach (reconstructed bed); shaded: breaking region x = 52.82-57.78 m (paper)")

@@ -84,17 +84,25 @@ def zero_crossing_waves(t, eta, t0: float | None = None, t1: float | None = None
     return np.array(H), np.array(P), np.array(C), np.array(Tr)
 
 
-def wave_height_stats(t, eta_columns, t0=None, t1=None):
-    """Per gauge: mean H, std H, number of waves, mean period, crest (max eta) and trough (min eta) envelopes."""
+def wave_height_stats(t, eta_columns, t0=None, t1=None, dry_level=None, dry_tol=1e-6):
+    """Per gauge: mean H, std H, number of waves, mean period, crest (max eta) and trough (min eta) envelopes.
+
+    ``dry_level`` (per gauge, in eta's datum): the bottom of each gauge line, which a gauge reports while no water
+    reaches it (DualSPHysics's and our swl gauges). ``dry_fraction`` is the share of samples in the window at or
+    below it (+ ``dry_tol``); a gauge dry at any time gets no H, T or wave count (NaN, 0): its up-crossings would
+    count the film of the swash as waves and the bed as troughs. Its envelopes stay (the trough is the bed)."""
     eta_columns = np.asarray(eta_columns, float)
     if eta_columns.ndim == 1:
         eta_columns = eta_columns[:, None]
     t = np.asarray(t, float)
     sel = _window(t, t0, t1)
-    out = {k: [] for k in ("H_mean", "H_std", "n_waves", "T_mean", "crest", "trough", "eta_mean")}
+    out = {k: [] for k in ("H_mean", "H_std", "n_waves", "T_mean", "crest", "trough", "eta_mean", "dry_fraction")}
     for j in range(eta_columns.shape[1]):
-        H, P, _, _ = zero_crossing_waves(t, eta_columns[:, j], t0, t1)
         e = eta_columns[sel, j]
+        dry = float(np.mean(e <= dry_level[j] + dry_tol)) if dry_level is not None and len(e) else 0.0
+        H, P, _, _ = zero_crossing_waves(t, eta_columns[:, j], t0, t1)
+        if dry > 0:
+            H, P = H[:0], P[:0]
         out["H_mean"].append(H.mean() if len(H) else np.nan)
         out["H_std"].append(H.std() if len(H) else np.nan)
         out["n_waves"].append(len(H))
@@ -102,6 +110,7 @@ def wave_height_stats(t, eta_columns, t0=None, t1=None):
         out["crest"].append(e.max() if len(e) else np.nan)
         out["trough"].append(e.min() if len(e) else np.nan)
         out["eta_mean"].append(e.mean() if len(e) else np.nan)
+        out["dry_fraction"].append(dry)
     return {k: np.array(v) for k, v in out.items()}
 
 

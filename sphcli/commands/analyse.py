@@ -42,18 +42,29 @@ def analyse():
 @click.option("--t0", type=float, default=None, help="Ignore t < t0 (warm-up).")
 @click.option("--t1", type=float, default=None)
 @click.option("--swl", type=float, default=0.0, show_default=True, help="Still-water level (eta = z - swl).")
+@click.option("--dry-tol", type=float, default=1e-6, show_default=True,
+              help="A sample within this of its gauge line's bottom (the CSV's PosZmin row) is dry; a gauge dry at "
+                   "any time gets no H.")
 @_out_opt("WaveHeight")
-def waveheight(elevation_csv, t0, t1, swl, prefix):
-    """H(x) (zero up-crossing waves: mean and std) and crest/trough envelopes along a gauge line."""
+def waveheight(elevation_csv, t0, t1, swl, dry_tol, prefix):
+    """H(x) (zero up-crossing waves: mean and std) and crest/trough envelopes along a gauge line. Gauges that fall
+    dry (the surface at the bottom of their line: the swash) are marked and get no H."""
     c = read_measure_csv(elevation_csv)
     x = c.positions.get("x", np.arange(len(c.columns), dtype=float))
-    st = waves.wave_height_stats(c.time, c.data - swl, t0, t1)
+    zmin = c.positions.get("zmin")
+    dry_level = None if zmin is None or len(zmin) != len(c.columns) else zmin - swl
+    st = waves.wave_height_stats(c.time, c.data - swl, t0, t1, dry_level=dry_level, dry_tol=dry_tol)
     p = _prefix(prefix, elevation_csv, "WaveHeight")
-    names = ["x [m]", "H_mean [m]", "H_std [m]", "n_waves", "T_mean [s]", "crest [m]", "trough [m]", "eta_mean [m]"]
+    names = ["x [m]", "H_mean [m]", "H_std [m]", "n_waves", "T_mean [s]", "crest [m]", "trough [m]", "eta_mean [m]",
+             "dry_fraction"]
     write_table(f"{p}.csv", names, [x] + [st[k] for k in ("H_mean", "H_std", "n_waves", "T_mean", "crest", "trough",
-                                                            "eta_mean")])
+                                                            "eta_mean", "dry_fraction")])
+    dry = st["dry_fraction"] > 0
     plt, (fig, ax) = plt_figure(2, 1, figsize=(9, 6), sharex=True)
     ax[0].errorbar(x, st["H_mean"], yerr=st["H_std"], fmt="o-", ms=3, capsize=2)
+    if dry.any():
+        ax[0].plot(x[dry], np.zeros(dry.sum()), "x", color="0.5", label="dry at times: no H")
+        ax[0].legend()
     ax[0].set_ylabel("H [m]")
     ax[1].plot(x, st["crest"], "r-", label="crest (max eta)")
     ax[1].plot(x, st["trough"], "b-", label="trough (min eta)")
@@ -62,7 +73,9 @@ def waveheight(elevation_csv, t0, t1, swl, prefix):
     ax[1].set_ylabel("eta [m]")
     ax[1].legend()
     save_png(fig, f"{p}.png")
-    click.echo(f"wrote {p}.csv, {p}.png ({len(x)} gauges)")
+    click.echo(f"wrote {p}.csv, {p}.png ({len(x)} gauges" + (f", {int(dry.sum())} dry at times, no H: x "
+                                                             f"{x[dry].min():g}-{x[dry].max():g} m)" if dry.any()
+                                                             else ")"))
 
 
 @analyse.command("seastate")

@@ -60,7 +60,7 @@ class MeasureCSV:
     parts: np.ndarray
     time: np.ndarray
     data: np.ndarray                       # (nrows, ncols) without Part/Time
-    positions: dict = field(default_factory=dict)   # 'x','y','z' -> array per point (if the header gives them)
+    positions: dict = field(default_factory=dict)   # 'x','y','z' ('zmin','zmax' of gauge lines) -> array per point
 
     def column(self, name_or_index):
         if isinstance(name_or_index, int):
@@ -90,6 +90,8 @@ def read_measure_csv(path) -> MeasureCSV:
                 vals = np.array([float(c) for c in cells[2:] if c != ""])
                 if label.startswith("posx/y/z"):
                     pos["x"], pos["y"], pos["z"] = vals[0::3], vals[1::3], vals[2::3]
+                elif label.startswith("poszmin") or label.startswith("poszmax"):
+                    pos[label[3:7]] = vals                  # an elevation gauge's line: 'zmin', 'zmax'
                 elif label.startswith("posx") or label.startswith("posy") or label.startswith("posz"):
                     pos[label[3]] = vals
                 continue
