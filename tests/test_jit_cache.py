@@ -49,3 +49,27 @@ def test_different_scenes_different_keys():
     assert len(bound) == len({(c.dim, c.kernel, c.cell_div) for c in scenes})   # bound_forces: continuity only
     mdbc = {_key(build_mdbc(c)) for c in [Choices(), Choices(kernel="cubic"), Choices(dim=3)]}
     assert len(mdbc) == 3
+
+
+def test_an_edited_global_helper_changes_the_key(tmp_path):
+    """numba would keep loading a pair loop whose inlined helper from another file (the neighbour walk) changed:
+    the stable key follows the global functions a loop calls, so a changed helper is a miss, not stale code."""
+    import importlib.util
+
+    import numba as nb
+
+    from solver.backends.cpu import jitcache
+
+    src = ("import numba as nb\n\n@nb.njit(inline='always')\ndef helper(x):\n    return x + {k}\n\n"
+           "def make():\n    def loop(x):\n        return helper(x)\n    return loop\n")
+
+    def key_with(k, name):
+        path = tmp_path / f"{name}.py"
+        path.write_text(src.format(k=k))
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return _key(jitcache.stable_cache(nb.njit(cache=True)(mod.make())))
+
+    assert key_with(1, "helpers") == key_with(1, "helpers")
+    assert key_with(1, "helpers") != key_with(2, "helpers")

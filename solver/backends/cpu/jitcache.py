@@ -8,8 +8,9 @@ interaction again (20-30 s from a cold start on 2 cores) and appended one more e
 :func:`stable_cache` gives a dispatcher a cache whose key is a fingerprint of what the compiled code depends on:
 the bytecode, constants and names of the function and, recursively, of every function and value in its closure.
 Values it cannot describe exactly (an arbitrary object) fall back to numba's own key, which can only miss, never
-load the wrong code. Like numba's own cache, it does not follow *global* functions into other files: the cache is
-invalidated by the source file of the closure itself and by the captured functions' code.
+load the wrong code. Unlike numba's own cache it also follows the *global* functions a function calls (the
+neighbour walk of :mod:`.neighbours`, inlined into the pair loops): numba invalidates a cache entry only when the
+closure's own source file changes, so an edit of an inlined helper in another file would load stale machine code.
 """
 from __future__ import annotations
 
@@ -26,15 +27,38 @@ class _Unstable(Exception):
     """A closure value with no process-independent description."""
 
 
+def _global_names(code: types.CodeType):
+    """The global names a code object (and the code objects nested in it) may read."""
+    names = set(code.co_names)
+    for c in code.co_consts:
+        if isinstance(c, types.CodeType):
+            names |= _global_names(c)
+    return names
+
+
+def _globals_fingerprint(fn: types.FunctionType, seen: frozenset) -> str:
+    """The code of every jitted or plain function ``fn`` reads from its module's globals, recursively (modules,
+    classes and constants are left to numba's own rules: a module's attributes are resolved at compile time)."""
+    out = []
+    for name in sorted(_global_names(fn.__code__)):
+        v = fn.__globals__.get(name)
+        if isinstance(v, Dispatcher):
+            v = v.py_func
+        if isinstance(v, types.FunctionType) and v.__code__ not in seen:
+            out.append(f"{name}={_function_fingerprint(v, seen | {fn.__code__})}")
+    return ",".join(out)
+
+
 def _code_fingerprint(code: types.CodeType) -> str:
     consts = tuple(_code_fingerprint(c) if isinstance(c, types.CodeType) else _value_fingerprint(c)
                    for c in code.co_consts)
     return repr((code.co_code.hex(), consts, code.co_names, code.co_freevars, code.co_varnames))
 
 
-def _function_fingerprint(fn: types.FunctionType) -> str:
+def _function_fingerprint(fn: types.FunctionType, seen: frozenset = frozenset()) -> str:
     cells = tuple(_value_fingerprint(c.cell_contents) for c in (fn.__closure__ or ()))
-    return repr(("function", fn.__module__, fn.__qualname__, _code_fingerprint(fn.__code__), cells))
+    return repr(("function", fn.__module__, fn.__qualname__, _code_fingerprint(fn.__code__), cells,
+                 _globals_fingerprint(fn, seen | {fn.__code__})))
 
 
 def _value_fingerprint(v) -> str:
@@ -64,7 +88,8 @@ class _StableClosureCache(FunctionCache):
             cells = tuple(_value_fingerprint(c.cell_contents) for c in (fn.__closure__ or ()))
         except _Unstable:
             return super()._index_key(sig, codegen)
-        digest = hashlib.sha256(repr((_code_fingerprint(fn.__code__), cells)).encode()).hexdigest()
+        digest = hashlib.sha256(repr((_code_fingerprint(fn.__code__), cells,
+                                      _globals_fingerprint(fn, frozenset({fn.__code__})))).encode()).hexdigest()
         return (sig, codegen.magic_tuple(), ("stable-closure", digest))
 
 
