@@ -20,13 +20,17 @@ What it showed (2026-12-21, 2 threads, same process, alternating blocks): output
 
     python benchmarks/experiments/two_phase_pair_loop.py
 """
-import sys, time, statistics, tempfile, math
+import math
+import os
+import re
+import statistics
+import tempfile
+import time
 from pathlib import Path
 import numpy as np, numba as nb
 from solver.simulation import set_threads
 from sphcli.run.runner import Run
 from sphcli.validation.cases import prepare
-from solver.kernels import wendland_f
 from solver.terms.viscosity import artificial as visc
 from solver.terms.density_diffusion import fourtakas as ddt
 from solver.backends.cpu.neighbours import cell_coords, cell_row_range, neighbour_window
@@ -59,6 +63,20 @@ def flush_real(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, rhoi, irhoi, pi, mj, c
     for k in range(m):
         vd = max(vd, bvd[k])
     return ax, az, ar, dd, vd
+
+@nb.njit(inline="always", error_model=EM)
+def gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho, bp):
+    for k in range(m):
+        j = bj[k]
+        dx = xi - pos[j, 0]; dz = zi - pos[j, 2]
+        bdx[k] = dx; bdz[k] = dz; br2[k] = dx * dx + dz * dz
+        bux[k] = ui - vel[j, 0]; buz[k] = wi - vel[j, 2]
+        brho[k] = rho[j]; bp[k] = press[j]
+@nb.njit(inline="always", fastmath=FM, error_model=EM)
+def flush_null(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, rhoi, irhoi, pi, mj, coef, C, side):
+    return bdx[0], bdz[0], br2[0], bux[0], float(m)
+flush = flush_null if os.environ.get("NULLFLUSH") else flush_real   # NULLFLUSH=1: steps 1-2 only
+
 
 @nb.njit(parallel=True, fastmath=FM, error_model=EM)
 def fluid_forces2(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, nchunk):
@@ -109,19 +127,6 @@ def fluid_forces2(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar
             ar[i] = ari * rhoi + ddti
             viscdt[i] = vdt
 
-import os
-@nb.njit(inline="always", error_model=EM)
-def gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho, bp):
-    for k in range(m):
-        j = bj[k]
-        dx = xi - pos[j, 0]; dz = zi - pos[j, 2]
-        bdx[k] = dx; bdz[k] = dz; br2[k] = dx * dx + dz * dz
-        bux[k] = ui - vel[j, 0]; buz[k] = wi - vel[j, 2]
-        brho[k] = rho[j]; bp[k] = press[j]
-@nb.njit(inline="always", fastmath=FM, error_model=EM)
-def flush_null(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, rhoi, irhoi, pi, mj, coef, C, side):
-    return bdx[0], bdz[0], br2[0], bux[0], float(m)
-flush = flush_null if os.environ.get("NULLFLUSH") else flush_real   # NULLFLUSH=1: steps 1-2 only
 work = Path(tempfile.mkdtemp())
 def no_gauges(root):
     sp = root.find("execution/special")
@@ -154,6 +159,5 @@ for _ in range(9):
 for k, v in ts.items(): print(k, "%.3f ms" % (1e3*statistics.median(v)), "%.3f-%.3f" % (1e3*min(v), 1e3*max(v)))
 r = [a/b for a, b in zip(ts["A"], ts["B"])]; print("speedup", statistics.median(r))
 asm = "\n".join(fluid_forces2.inspect_asm().values())
-import re
 for ins in ["vsqrtsd", "vsqrtpd", "vdivsd", "vdivpd"]:
     print(ins, len(re.findall(r"\b%s\b" % ins, asm)))

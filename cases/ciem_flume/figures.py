@@ -46,9 +46,17 @@ DEPTH, H_TARGET, T_WAVE = 2.65, 0.55, 6.0
 FLAT_END = 32.86            # end of the flat bed (reconstructed profile)
 BAR_CREST = 55.90
 BREAKING = (52.82, 57.78)
+BED_CSV = Path(__file__).resolve().parent / "bed_xz.csv"     # the reconstructed bed profile (x, z)
 
 
 PAPER_WARMUP = 60.0        # s: the paper averages after 60 s (sec. 4), when the mean flow is established
+
+
+def bed_z(x):
+    """z of the reconstructed bed at x [m] (the table read once per process)."""
+    if not hasattr(bed_z, "table"):
+        bed_z.table = read_table(BED_CSV, need=("x", "z"))
+    return np.interp(x, bed_z.table["x"], bed_z.table["z"])
 
 
 class TravelTimes:
@@ -56,9 +64,9 @@ class TravelTimes:
     wavemaker (x = 0) along the flume, and back from the shoreline (bed z = 0) after reflection."""
 
     def __init__(self, period):
-        bed = read_table(Path(__file__).resolve().parent / "bed_xz.csv", need=("x", "z"))
-        self.x = np.arange(0.0, float(bed["x"].max()), 0.05)
-        depth = -np.interp(self.x, bed["x"], bed["z"])
+        bed_z(0.0)
+        self.x = np.arange(0.0, float(bed_z.table["x"].max()), 0.05)
+        depth = -bed_z(self.x)
         wet = depth > 0.05
         self.shore = float(self.x[wet][-1])
         inv_cg = np.array([1.0 / theory.group_velocity(period, d) for d in depth[wet]])
@@ -142,12 +150,11 @@ def particle_mass_transport(outdir, x_wh, trough, t0, T, xs=np.arange(40.0, 64.0
 def plot_mass_transport(P, xs, qa, qb, nparts, x_wh, H, period):
     """PREFIX_MassTransport.csv / .png: the paper's Fig. 10 quantity, the time-mean flux above the trough, with the
     undertow below it, their sum (0 in a closed flume at steady state) and linear theory g H^2 T / (8 L) with the
-    local depth and the run's H (:func:`solver.waves.theory.wave_facts`)."""
+    local depth and the run's H."""
     from sphcli.analysis.io import plt_figure, save_png, write_table
-    bed = read_table(Path(__file__).resolve().parent / "bed_xz.csv", need=("x", "z"))
-    depth = -np.interp(xs, bed["x"], bed["z"])
-    Hx = np.interp(xs, x_wh, np.where(np.isfinite(H), H, np.nan))
-    lin = np.array([hh * hh * theory.G * period / (8 * theory.wave_facts(hh, period, d).L)
+    depth = -bed_z(xs)
+    Hx = np.interp(xs, x_wh, H)
+    lin = np.array([hh * hh * theory.G * period / (8 * theory.wave_length(period, d))
                     if np.isfinite(hh) and d > 0 else np.nan for hh, d in zip(Hx, depth)])
     write_table(f"{P}_MassTransport.csv", ["x [m]", "MT above trough [m3/(s m)]", "undertow [m3/(s m)]",
                                            "net [m3/(s m)]", "MT_linear [m3/(s m)]"], [xs, qa, qb, qa + qb, lin])
@@ -176,9 +183,8 @@ def shoreward_volume_rate(el, xs, t0, T):
     x to the last gauge, differenced over the time between those periods. In a closed flume the net flux through a
     section (above plus below the trough) must equal it: the mass balance that tells a run losing water from a mean
     flow still filling the beach (set-up)."""
-    bed = read_table(Path(__file__).resolve().parent / "bed_xz.csv", need=("x", "z"))
     x, t = el.positions["x"], el.time
-    depth = np.maximum(el.data - np.interp(x, bed["x"], bed["z"])[None, :], 0.0)
+    depth = np.maximum(el.data - bed_z(x)[None, :], 0.0)
     n = int(np.floor((t[-1] - t0) / T + 1e-6))
     if n < 2:
         return np.full(len(xs), np.nan)

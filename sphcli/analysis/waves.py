@@ -100,9 +100,7 @@ def wave_height_stats(t, eta_columns, t0=None, t1=None, dry_level=None, dry_tol=
     for j in range(eta_columns.shape[1]):
         e = eta_columns[sel, j]
         dry = float(np.mean(e <= dry_level[j] + dry_tol)) if dry_level is not None and len(e) else 0.0
-        H, P, _, _ = zero_crossing_waves(t, eta_columns[:, j], t0, t1)
-        if dry > 0:
-            H, P = H[:0], P[:0]
+        H, P = (np.empty(0), np.empty(0)) if dry > 0 else zero_crossing_waves(t, eta_columns[:, j], t0, t1)[:2]
         out["H_mean"].append(H.mean() if len(H) else np.nan)
         out["H_std"].append(H.std() if len(H) else np.nan)
         out["n_waves"].append(len(H))

@@ -83,13 +83,11 @@ def _value_fingerprint(v) -> str:
 
 class _StableClosureCache(FunctionCache):
     def _index_key(self, sig, codegen):
-        fn = self._py_func
         try:
-            cells = tuple(_value_fingerprint(c.cell_contents) for c in (fn.__closure__ or ()))
+            fingerprint = _function_fingerprint(self._py_func)
         except _Unstable:
             return super()._index_key(sig, codegen)
-        digest = hashlib.sha256(repr((_code_fingerprint(fn.__code__), cells,
-                                      _globals_fingerprint(fn, frozenset({fn.__code__})))).encode()).hexdigest()
+        digest = hashlib.sha256(fingerprint.encode()).hexdigest()
         return (sig, codegen.magic_tuple(), ("stable-closure", digest))
 
 
