@@ -208,9 +208,30 @@ def test_mvfile(tmp_path):
     (tmp_path / "bad.csv").write_text("time;x\n0;0\n1;0.5\n1;0.7\n")
     with pytest.raises(CaseError) as ei:
         parse_motion(xml(text.replace("mov.csv", "bad.csv")), Ctx(tmp_path / "case.xml"))
-    assert "increase" in ei.value.message and ei.value.line == 4 and ei.value.file.endswith("bad.csv")
+    assert "repeats with other values" in ei.value.message and ei.value.line == 4
+    assert ei.value.file.endswith("bad.csv")
+    (tmp_path / "back.csv").write_text("time;x\n0;0\n1;0.5\n0.5;0.7\n")
+    with pytest.raises(CaseError) as ei:
+        parse_motion(xml(text.replace("mov.csv", "back.csv")), Ctx(tmp_path / "case.xml"))
+    assert "must not decrease" in ei.value.message and ei.value.line == 4
     with pytest.raises(CaseError, match="not found"):
         parse_motion(xml(text.replace("mov.csv", "none.csv")), Ctx(tmp_path / "case.xml"))
+
+
+@pytest.mark.parametrize("tag", ["mvrectfile", "mvpredef"])
+def test_mvfile_aliases_and_a_repeated_first_row(tmp_path, tag):
+    # DualSPHysics's JMotion reads <mvrectfile> and <mvpredef> as <mvfile>; its 17_WaveRunup piston file
+    # (Mov_piston.dat) starts with the row "0 0" twice, which adds nothing and must not stop the case
+    (tmp_path / "mov.dat").write_text(" 0.0000\t  0.0000\n 0.0000\t  0.0000\n 1.0\t 0.5\n 3.0\t -0.5\n")
+    text = (f'<motion><objreal ref="1"><begin mov="1" start="0"/><{tag} id="1" duration="15">'
+            f'<file name="mov.dat" fields="2" fieldtime="0" fieldx="1"/></{tag}></objreal></motion>')
+    ch = parse_motion(xml(text), Ctx(tmp_path / "case.xml")).objects[0].chain()
+    d, v = ch.state(2.0)            # halfway between (1, 0.5) and (3, -0.5)
+    assert d[0] == pytest.approx(0.0) and v[0] == pytest.approx(-0.5)
+    d, v = ch.state(0.5)
+    assert d[0] == pytest.approx(0.25) and v[0] == pytest.approx(0.5)
+    e = _merr(f'<motion><objreal ref="1"><begin mov="1"/><{tag} id="1"/></objreal></motion>')
+    assert f"<{tag}>" in e.message and "file" in e.message
 
 
 def test_gencase_prints_the_wave_facts(tmp_path, monkeypatch):

@@ -100,11 +100,12 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     "objreal/begin": {"mov", "start", "finish"},
     "objreal/mvnull": {"id"},
     "objreal/wait": _SEGMENT, "objreal/mvrect": _SEGMENT, "objreal/mvrectace": _SEGMENT,
-    "objreal/mvfile": _SEGMENT,
+    "objreal/mvfile": _SEGMENT, "objreal/mvrectfile": _SEGMENT, "objreal/mvpredef": _SEGMENT,   # one motion
     "objreal/mvrectsinu": _SEGMENT | {"anglesunits"},
     "mvrect/vel": XYZ, "mvrectace/ace": XYZ, "mvrectace/velini": XYZ,
     "mvrectsinu/freq": XYZ, "mvrectsinu/ampl": XYZ, "mvrectsinu/phase": XYZ,
-    "mvfile/file": {"name", "fields", "fieldtime", "fieldx", "fieldy", "fieldz"},
+    **{f"{k}/file": {"name", "fields", "fieldtime", "fieldx", "fieldy", "fieldz"}
+       for k in ("mvfile", "mvrectfile", "mvpredef")},
     "objreal/mvrot": _SEGMENT | {"anglesunits"}, "objreal/mvrotace": _SEGMENT | {"anglesunits"},
     "objreal/mvrotsinu": _SEGMENT | {"anglesunits"}, "objreal/mvrotfile": _SEGMENT | {"anglesunits"},
     "mvrot/vel": {"ang"}, "mvrotace/ace": {"ang"}, "mvrotace/velini": {"ang"},

@@ -67,7 +67,9 @@ SOLITARY_KEYS = ("mkbound", "theory", "start", "depth", "waveheight", "durationc
 G_DEFAULT = theory.G        # (SolitaryConfig has a field called theory)
 MOTION_TYPES = ("mvnull", "wait", "mvrect", "mvrectace", "mvrectsinu", "mvfile", "mvrot", "mvrotace", "mvrotsinu",
                 "mvrotfile")
-MOTION_NOT_SUPPORTED = ("mvcirsinu", "mvpendulum", "mvrectfile", "mvpredef", "mvfiledeg", "mvnullrot")
+# DualSPHysics's JMotion reads <mvrectfile> and its older name <mvpredef> as <mvfile> (one motion, three names)
+MOTION_ALIASES = {"mvrectfile": "mvfile", "mvpredef": "mvfile"}
+MOTION_NOT_SUPPORTED = ("mvcirsinu", "mvpendulum", "mvfiledeg", "mvnullrot")
 
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -937,12 +939,24 @@ def read_motion_file(path, fields: int | None, col_t: int, cols: dict, *, xml_fi
     if not times:
         raise CaseError("motion file holds no data rows", file=str(path))
     t = np.asarray(times)
-    bad = np.nonzero(np.diff(t) <= 0)[0]
+    d = np.asarray(disp, dtype=float)
+    dt = np.diff(t)
+    bad = np.nonzero(dt < 0)[0]
     if bad.size:
         i = int(bad[0]) + 1
-        raise CaseError(f"time must increase strictly: t = {t[i]:g} follows t = {t[i - 1]:g}", file=str(path),
+        raise CaseError(f"time must not decrease: t = {t[i]:g} follows t = {t[i - 1]:g}", file=str(path),
                         line=lines_of[i])
-    return t, np.asarray(disp, dtype=float)
+    # a row that repeats the previous time and values (DualSPHysics's 17_WaveRunup starts with two) adds nothing;
+    # the same time with other values would be a jump, which no interpolation can follow
+    rep = np.nonzero(dt == 0)[0]
+    jump = [i for i in rep if not np.array_equal(d[i], d[i + 1])]
+    if jump:
+        i = int(jump[0]) + 1
+        raise CaseError(f"t = {t[i]:g} repeats with other values than the row before (a jump in the motion)",
+                        file=str(path), line=lines_of[i])
+    keep = np.ones(len(t), bool)
+    keep[rep + 1] = False
+    return t[keep], d[keep]
 
 
 def find_data_file(name: str, base_dirs) -> Path:
@@ -953,7 +967,7 @@ def find_data_file(name: str, base_dirs) -> Path:
 
 
 def _parse_segment(e, ctx: Ctx, base_dirs) -> Segment:
-    kind = e.tag
+    kind = MOTION_ALIASES.get(e.tag, e.tag)
     sid = ctx.int_attr(e, "id", required=True)
     duration = ctx.float_attr(e, "duration")
     nxt = ctx.int_attr(e, "next")
@@ -967,7 +981,7 @@ def _parse_segment(e, ctx: Ctx, base_dirs) -> Segment:
         k = children(e, tag)
         if not k:
             if required:
-                raise ctx.error(e, f"missing <{tag} x= y= z=> in <{kind}>")
+                raise ctx.error(e, f"missing <{tag} x= y= z=> in <{e.tag}>")
             return np.zeros(3)
         return np.array(ctx.point(k[0]))
 
@@ -981,7 +995,7 @@ def _parse_segment(e, ctx: Ctx, base_dirs) -> Segment:
         k = children(e, tag)
         if not k:
             if required:
-                raise ctx.error(e, f"missing <{tag} {attr}=...> in <{kind}>")
+                raise ctx.error(e, f"missing <{tag} {attr}=...> in <{e.tag}>")
             return None
         return ctx.float_attr(k[0], attr, required=True)
 
@@ -989,7 +1003,7 @@ def _parse_segment(e, ctx: Ctx, base_dirs) -> Segment:
         """The <file name fields fieldtime> child of an mvfile/mvrotfile: (element, path, fields, time column)."""
         fl = children(e, "file")
         if not fl:
-            raise ctx.error(e, f"missing <file name=...> in <{kind}>")
+            raise ctx.error(e, f"missing <file name=...> in <{e.tag}>")
         fe = fl[0]
         name = fe.get("name")
         if not name:
@@ -1091,7 +1105,7 @@ def parse_motion(elem, ctx: Ctx | None = None, *, base_dir=None) -> MotionDef:
             if e.tag in MOTION_NOT_SUPPORTED:
                 raise ctx.error(e, f"motion type <{e.tag}> is not supported yet (supported: "
                                  f"{', '.join(MOTION_TYPES)})", NotSupportedError)
-            if e.tag not in MOTION_TYPES:
+            if e.tag not in MOTION_TYPES and e.tag not in MOTION_ALIASES:
                 raise ctx.error(e, f"unknown motion type <{e.tag}>; expected one of {', '.join(MOTION_TYPES)}")
             seg = _parse_segment(e, ctx, base_dirs)
             if seg.id in lines:
