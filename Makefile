@@ -20,11 +20,17 @@ smoke:
 	$(MAKE) -C cases/ciem_flume smoke
 
 # error against run time: the validations against theory that take minutes (pytest -m validation: piston flume H, L at dp 0.04, wave
-# generation to second order, AWAS), then the dam break at dp 0.04/0.02/0.01, hydrostatic tank, stiff settings
+# generation to second order, AWAS), then the dp lists of the dam break (0.04/0.02/0.01), the hydrostatic tank (0.04/0.02)
+# and the piston flume's H and L (0.02/0.01) as sweeps (sph sweep on a dask LocalCluster: validation/sweep_*/sweep.csv
+# and sweep_pareto.png, error against wall time; finished runs are skipped on a re-run), then the stiff settings.
+# SCHEDULER=tcp://host:8786 sends the sweeps to a running dask cluster.
+SCHEDULER ?=
+SWEEP = --sweep $(if $(SCHEDULER),--scheduler $(SCHEDULER))
 validate:
 	$(PYTHON) -m pytest -m validation -v -p no:cacheprovider
-	sph validate dambreak --out validation
-	sph validate hydrostatic --out validation
+	sph validate dambreak $(SWEEP) --out validation
+	sph validate hydrostatic $(SWEEP) --out validation
+	sph validate waves --check hl $(SWEEP) --out validation
 	sph validate stiff --out validation
 
 bench:
