@@ -253,6 +253,23 @@ def test_awas_resume_continues_state(tmp_path, step):
     np.testing.assert_allclose(final2.pos, final.pos, atol=1e-7)
 
 
+def test_awas_resume_drops_the_row_of_the_restart_time(tmp_path):
+    """The resumed run writes its first AWAS row at the restart time again, so resume must drop the old one. The CSV
+    holds times to 9 digits: a restart at t = 0.10091923031898183 s finds the row written as 0.10091923, a little
+    below it. Compared as floats with a 1e-12 margin that row was kept and came twice (210 rows against 209 in
+    test_awas_resume_continues_state with the paddle drawn from the bed row, z = 0)."""
+    out = make(tmp_path, awas=True, gx=0.25, step=1)
+    drv = driver(out)
+    a = drv.awas[0]
+    path = drv.awas_path(a)
+    rows = ["0.0999640100;0;0;0;0;0;0;0;0;0;0.25", "0.100919230;0;0;0;0;0;0;0;0;0;0.25",
+            "0.101873520;0;0;0;0;0;0;0;0;0;0.25"]
+    path.write_text("\n".join([drv.AWAS_HEADER] + rows) + "\n")
+    drv.load_restart_state(drv.restart_state(), 0.10091923031898183)
+    kept = path.read_text().splitlines()[1:]
+    assert kept == rows[:1]
+
+
 ROTATING = """<motion>
       <objreal ref="1"><begin mov="1" start="0"/><mvnull id="1"/></objreal>
       <objreal ref="2"><begin mov="1" start="0.02"/>

@@ -272,7 +272,11 @@ class MotionDriver:
             path = self.awas_path(a)
             if path.exists():
                 lines = path.read_text().splitlines()
-                keep = [ln for ln in lines[1:] if ln.strip() and float(ln.split(";")[0]) < time - 1e-12]
+                # the resumed run writes its first row at the restart time again: drop that row too. Times are
+                # written with 9 digits (flush), so compare at that precision, not the float's: 0.10091923 was
+                # kept against 0.10091923031898183 and the row came twice
+                tol = max(1e-8 * abs(time), 1e-12)
+                keep = [ln for ln in lines[1:] if ln.strip() and float(ln.split(";")[0]) < time - tol]
                 atomic_write_text(path, "\n".join([lines[0]] + keep) + "\n")
 
 
