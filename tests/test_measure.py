@@ -274,3 +274,25 @@ def test_partvtk_and_png(tmp_path, capsys):
     assert (tmp_path / "P_0030.png").stat().st_size > 1000
     rc, out, err = run_cli(["partvtk", DATA, "--vars", "vel,foo"], capsys)
     assert rc == 2 and "foo" in err
+
+
+def test_measure_and_elevation_see_across_a_periodic_side():
+    """sph measure on a run periodic in x: the part files carry periodic_lo and period, and a point on the first
+    column sees the particles of the last columns moved by one period (sphcli.measure.kernel.periodic_images). The
+    same data without them shows what is lost at the side: the elevation is lower there."""
+    d, surf = lattice_2d(lx=0.98, lz=0.5, dp=0.02)
+    d.vel[:, 0] = np.sin(2 * np.pi * d.pos[:, 0])
+    pts = np.array([[0.0, 0.0, 0.2], [0.98, 0.0, 0.2]])
+    col = np.column_stack([np.zeros(80), np.zeros(80), np.linspace(-0.05, 0.8, 80)])
+    bare_e = core.elevation_columns(d, [col], coefmass=0.5)[0]
+    bare_u = core.measure_part(d, pts, ["vel", "idp"], warn_outside=False)["vel"][:, 0]
+    d.constants.update(periodic_lo=(-0.01, 0.0, 0.0), period=(1.0, 0.0, 0.0))
+    e = core.elevation_columns(d, [col], coefmass=0.5)[0]
+    mid = core.elevation_columns(d, [col + [0.5, 0, 0]], coefmass=0.5)[0]
+    res = core.measure_part(d, pts, ["vel", "idp"], warn_outside=False)
+    assert e == pytest.approx(mid, abs=1e-9) and abs(e - surf) < 0.02 / 10
+    assert bare_e < e - 0.002
+    np.testing.assert_allclose(res["vel"][:, 0], [0.0, np.sin(2 * np.pi * 0.98)], atol=2e-3)
+    assert bare_u[0] > 0.02                    # one-sided: 0.04 from x > 0 only
+    # the nearest particle's idp is an original particle's (images map back to their source)
+    assert set(res["idp"].astype(int)) <= set(d.idp.astype(int))

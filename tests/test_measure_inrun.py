@@ -156,3 +156,38 @@ def test_80_gauges_on_300k_particles(tmp_path):
     print(f"in-run gauges: {per * 1e3:.1f} ms per sample")
     z = np.array(g.gauges[5].rows)[:, 2]
     assert np.all(np.abs(z - 0.995) < 0.005)
+
+
+PERIODIC_XML = """<gauges>
+  <default><computedt value="0.1"/><output value="true"/><outputdt value="0"/></default>
+  <swl name="edge"><point0 x="0.0" y="0" z="-0.05"/><point2 x="0.0" y="0" z="0.8"/>
+       <pointdp coefdp="0.5"/><masslimit coef="0.5"/></swl>
+  <swl name="mid"><point0 x="0.5" y="0" z="-0.05"/><point2 x="0.5" y="0" z="0.8"/>
+       <pointdp coefdp="0.5"/><masslimit coef="0.5"/></swl>
+  <velocity name="vedge"><point x="0.0" y="0" z="0.2"/></velocity>
+</gauges>"""
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+def test_gauges_see_across_a_periodic_side(tmp_path, periodic):
+    """A channel periodic in x (nodes x = 0 .. 0.98, dp 0.02: period 1.0 m from x = -0.01, DualSPHysics's extent
+    plus dp). A gauge on the first column must see the last columns across the side: its surface is the middle's, and
+    u = sin(2 pi x / L) interpolates to 0 there. Without the period (a run that is not periodic) the same gauge sees
+    half a kernel: the surface comes out lower and u positive; the test checks both, so it can fail."""
+    d, surf = lattice_2d(lx=0.98, lz=0.5, dp=0.02)
+    c = dict(d.constants, timeout=0.1, timemax=1.0)
+    if periodic:
+        c.update(periodic_lo=(-0.01, 0.0, 0.0), period=(1.0, 0.0, 0.0))
+    g = InRunGauges.from_spec(spec(PERIODIC_XML), c, tmp_path)
+    vel = np.zeros((d.n, 3))
+    vel[:, 0] = np.sin(2 * np.pi * d.pos[:, 0] / 1.0)
+    g.sample(0.0, *shuffled(d, vel))
+    g.flush()
+    edge = np.loadtxt(tmp_path / "GaugesSWL_edge.csv", delimiter=";", skiprows=1, ndmin=2)[0, 3]
+    mid = np.loadtxt(tmp_path / "GaugesSWL_mid.csv", delimiter=";", skiprows=1, ndmin=2)[0, 3]
+    u = np.loadtxt(tmp_path / "GaugesVel_vedge.csv", delimiter=";", skiprows=1, ndmin=2)[0, 1]
+    if periodic:
+        assert edge == pytest.approx(mid, abs=1e-9) and abs(mid - surf) < 0.02 / 10
+        assert abs(u) < 1e-6
+    else:
+        assert edge < mid - 0.002 and u > 0.02        # one-sided: 0.04 from the side x > 0 only

@@ -21,6 +21,7 @@ from solver.backends.cpu.neighbours import periodic_windows
 from sphcli.casedef import load_case_def
 from sphcli.gencase.build import gencase
 from sphcli.io.partio import list_parts, read_particles
+from sphcli.measure.core import measure_part
 from sphcli.run.runner import Run
 
 
@@ -88,3 +89,8 @@ def test_poiseuille_in_a_periodic_channel(tmp_path):
         assert spread < 1e-6 * umax                           # periodic: each row moves as one
         err = np.abs(prof - poiseuille(ks * DP, d.time)).max() / umax
         assert err < 0.06, (d.time, err)
+    # the part files carry the period, so sph measure sees across the periodic side (test_measure.py checks that)
+    assert d.constants["period"] == pytest.approx((L, 0.0, 0.0))
+    assert d.constants["periodic_lo"][0] == pytest.approx(-0.5 * DP)
+    u_side = measure_part(d, np.array([[-0.5 * DP, 0.0, 0.5 * H]]), ["vel"], warn_outside=False)["vel"][0, 0]
+    assert u_side == pytest.approx(prof[len(prof) // 2], rel=0.02)

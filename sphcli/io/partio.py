@@ -36,6 +36,9 @@ from sphcli.io.atomic import atomic_path
 TYPE_FIXED, TYPE_MOVING, TYPE_FLOATING, TYPE_FLUID = 0, 1, 2, 3
 TYPE_NAMES = {TYPE_FIXED: "fixed", TYPE_MOVING: "moving", TYPE_FLOATING: "floating", TYPE_FLUID: "fluid"}
 CONSTANT_KEYS = ("dp", "h", "b", "rhop0", "gamma", "massbound", "massfluid", "data2d", "data2dposy")
+# written by a periodic run only: the low side and the length of the periodic domain per axis (0: not periodic),
+# so the post tools see the particles across a periodic side (sphcli.measure.kernel.periodic_images)
+PERIODIC_KEYS = ("periodic_lo", "period")
 COUNT_KEYS = ("casenp", "casenfixed", "casenmoving", "casenfloat", "casenfluid")
 
 
@@ -140,7 +143,7 @@ def write_particles(path, data: PartData, vel_dtype=np.float32, rhop_dtype=np.fl
             f.attrs["time"] = float(data.time)
             f.attrs["part"] = int(data.part)
             f.attrs["step"] = int(data.step)
-            for k in CONSTANT_KEYS:
+            for k in CONSTANT_KEYS + PERIODIC_KEYS:
                 if k in data.constants:
                     f.attrs[k] = data.constants[k]
             for k in COUNT_KEYS:
@@ -175,7 +178,8 @@ def read_particles(path) -> PartData:
             data = PartData(
                 idp=f["idp"][()], pos=f["pos"][()], vel=f["vel"][()], rhop=f["rhop"][()],
                 time=float(a["time"]), part=int(a["part"]), step=int(a["step"]),
-                constants={k: (a[k].item() if hasattr(a[k], "item") else a[k]) for k in CONSTANT_KEYS if k in a},
+                constants={**{k: (a[k].item() if hasattr(a[k], "item") else a[k]) for k in CONSTANT_KEYS if k in a},
+                           **{k: tuple(float(x) for x in a[k]) for k in PERIODIC_KEYS if k in a}},
                 counts={k: int(a[k]) for k in COUNT_KEYS},
                 mkblocks=mkblocks, extra=extra)
     except KeyError as exc:

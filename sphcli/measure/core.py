@@ -26,7 +26,7 @@ import numpy as np
 
 from sphcli.errors import UserError
 from sphcli.io.partio import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, PartData, tait_pressures
-from sphcli.measure.kernel import DEFAULT_KERNEL, CellList, interpolate, kernel_sums
+from sphcli.measure.kernel import DEFAULT_KERNEL, CellList, interpolate, kernel_sums, with_periodic_images
 
 TYPE_SETS = {"all": {0, 1, 2, 3}, "bound": {0, 1, 2}, "fixed": {TYPE_FIXED}, "moving": {TYPE_MOVING},
              "floating": {TYPE_FLOATING}, "fluid": {TYPE_FLUID}}
@@ -112,6 +112,7 @@ def measure_part(d: PartData, points, vars_, types=None, mks=None, kclimit=0.5, 
     mass = d.mass()[sel]
     vol = mass / rho
     fields = np.column_stack([d.vel[sel].astype(np.float64), rho, d.pressure()[sel]])
+    pos, vol, mass, fields, rows = with_periodic_images(pos, c, 2.0 * c["h"], vol, mass, fields)
     out, s0, ms, near = interpolate(points, pos, vol, mass, fields, c["h"], bool(c.get("data2d")), kclimit, dummy,
                                     kernel=kernel_of(c))
     res = {}
@@ -133,7 +134,7 @@ def measure_part(d: PartData, points, vars_, types=None, mks=None, kclimit=0.5, 
         elif v == "vol":
             res[v] = s0
         elif v == "idp":
-            res[v] = np.where(near >= 0, d.idp[sel][np.maximum(near, 0)].astype(np.float64), -1.0)
+            res[v] = np.where(near >= 0, d.idp[sel][rows[np.maximum(near, 0)]].astype(np.float64), -1.0)
     if warn_outside:
         warn_outside_points(d, points, f"they get the dummy value {float(dummy):g}")
     return res
@@ -178,11 +179,11 @@ def elevation_columns(d: PartData, cols, types=None, mks=None, coefmass=None, ma
     coef = coefmass if coefmass is not None else (0.4 if dim == 2 else 0.5)
     limit = masslimit if masslimit is not None else coef * c["massfluid"] / c["dp"] ** dim
     sel = select(d, types if types is not None else TYPE_SETS["fluid"], mks)
-    pos = d.pos[sel]
     mass = d.mass()[sel]
+    pos, mass, rho, _ = with_periodic_images(d.pos[sel], c, 2.0 * c["h"], mass, d.rhop[sel])
     pts = np.vstack(cols)
     cells = CellList(pos, 2.0 * c["h"], dim == 2)
-    _, ms, _, _ = kernel_sums(pts, pos, mass / np.maximum(d.rhop[sel], 1e-12), mass, np.zeros((len(pos), 0)),
+    _, ms, _, _ = kernel_sums(pts, pos, mass / np.maximum(rho, 1e-12), mass, np.zeros((len(pos), 0)),
                               c["h"], dim == 2, cells, kernel=kernel_of(c))
     out, k0 = np.empty(len(cols)), 0
     for i, col in enumerate(cols):

@@ -46,7 +46,7 @@ import numpy as np
 from sphcli.errors import CaseError
 from sphcli.io.atomic import atomic_write_text
 from sphcli.measure.csvio import fmt
-from sphcli.measure.kernel import CellList, kernel_sums
+from sphcli.measure.kernel import CellList, kernel_sums, with_periodic_images
 
 _EPS = 1e-9
 
@@ -195,14 +195,18 @@ class InRunGauges:
             reach = np.array([self._maxz_reach, self._maxz_reach, 0.0])
             lo = self._lo - reach
             hi = self._hi + reach
+            period = self.c.get("period")
+            if period is not None:          # across a periodic side the neighbours are at the far end
+                lo = np.where(np.asarray(period) > 0, -np.inf, lo)
+                hi = np.where(np.asarray(period) > 0, np.inf, hi)
             inbox = np.all((pos >= lo) & (pos <= hi), axis=1) if self.dim == 3 else \
                 (pos[:, 0] >= lo[0]) & (pos[:, 0] <= hi[0]) & (pos[:, 2] >= lo[2])
             fl &= inbox
         idx = np.nonzero(fl)[0]
-        p = pos[idx]
-        rho = np.asarray(rhop, dtype=np.float64)[idx]
-        v = np.asarray(vel, dtype=np.float64)[idx]
-        mass = np.full(len(idx), self.massfluid)
+        # a periodic run: the particles within 2h across a periodic side, moved by one period (none otherwise)
+        p, rho, v, _ = with_periodic_images(pos[idx], self.c, 2.0 * self.h, np.asarray(rhop, dtype=np.float64)[idx],
+                                            np.asarray(vel, dtype=np.float64)[idx])
+        mass = np.full(len(p), self.massfluid)
         vol = mass / np.maximum(rho, 1e-12)
         cells = CellList(p, 2.0 * self.h, self.dim == 2)
         need_pts = [g for g in due if g.kind in ("swl", "vel")]

@@ -160,3 +160,47 @@ def interpolate(points, pos, vol, mass, fields, h, data2d, kclimit=0.5, dummy=0.
     out = np.full(fs.shape, float(dummy))
     out[ok] = fs[ok] / s0[ok, None]
     return out, s0, ms, near
+
+
+def periodic_images(pos: np.ndarray, constants, reach: float) -> np.ndarray | None:
+    """Rows to append so that a kernel sum near a periodic boundary sees the particles across it.
+
+    ``constants`` of a periodic run carry ``periodic_lo`` and ``period`` (3 values, period 0 on an axis that is not
+    periodic; the run writes them into every part file and gives them to its in-run gauges). A particle within
+    ``reach`` (2h) of one side gets an image shifted by one period onto the other side; with x and y both periodic
+    the images of the images fill the corners. Returns ``None`` for a run that is not periodic, else
+    ``(src, shift)``: image k is particle ``src[k]`` moved by ``shift[k]``.
+    """
+    period = constants.get("period") if constants else None
+    if period is None:
+        return None
+    period = np.asarray(period, dtype=np.float64)
+    lo = np.asarray(constants["periodic_lo"], dtype=np.float64)
+    if not np.any(period > 0):
+        return None
+    src = np.arange(len(pos))
+    shift = np.zeros((len(pos), 3))
+    for a in range(3):
+        if period[a] <= 0:
+            continue
+        x = pos[src, a] + shift[:, a]
+        new_src, new_shift = [src], [shift]
+        for side, sel in ((1.0, x < lo[a] + reach), (-1.0, x > lo[a] + period[a] - reach)):
+            s = shift[sel].copy()
+            s[:, a] += side * period[a]
+            new_src.append(src[sel])
+            new_shift.append(s)
+        src, shift = np.concatenate(new_src), np.vstack(new_shift)
+    n = len(pos)
+    return src[n:], shift[n:]
+
+
+def with_periodic_images(pos: np.ndarray, constants, reach: float, *arrays):
+    """``(pos, *arrays, rows)`` with the periodic images of :func:`periodic_images` appended (unchanged for a run
+    that is not periodic); ``rows[k]`` is the original row of augmented row k."""
+    got = periodic_images(pos, constants, reach)
+    if got is None:
+        return (pos, *arrays, np.arange(len(pos)))
+    src, shift = got
+    rows = np.concatenate([np.arange(len(pos)), src])
+    return (np.vstack([pos, pos[src] + shift]), *[np.asarray(a)[rows] for a in arrays], rows)

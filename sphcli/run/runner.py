@@ -269,12 +269,20 @@ class Run:
         atomic_write_text(self.datadir / RUN_RECORD, json.dumps(rec, indent=1) + "\n")
         self.record = rec
 
+    def _periodic_constants(self) -> dict:
+        """periodic_lo and period (per axis, 0 where not periodic) of a periodic run, for its part files and gauges;
+        nothing for a run that is not periodic."""
+        if not any(self.cfg.choices.periodic):
+            return {}
+        return {"periodic_lo": tuple(float(x) for x in self.cfg.domain_min),
+                "period": tuple(float(x) for x in self.cfg.period)}
+
     def _make_gauges(self):
         if self.case.gauges is None:
             return None
         from sphcli.measure.inrun import InRunGauges
         c = dict(self.case.constants, timeout=self.tout, timemax=self.tmax, h=self.cfg.h,
-                 kernel=self.cfg.choices.kernel)
+                 kernel=self.cfg.choices.kernel, **self._periodic_constants())
         return InRunGauges.from_spec(self.case.gauges, c, self.outdir)
 
     def _sample_gauges(self):
@@ -294,7 +302,8 @@ class Run:
         idp, pos, vel, rho = self.sim.snapshot(copy=False)   # written at once: views suffice
         # the case facts come from the resolved case (Case.xml), the one source of the constants
         return PartData(idp=idp, pos=pos, vel=vel, rhop=rho, time=self.sim.time, part=part, step=self.sim.nstep,
-                        constants=self.case.constants.part_attributes(), counts=self.case.counts,
+                        constants={**self.case.constants.part_attributes(), **self._periodic_constants()},
+                        counts=self.case.counts,
                         mkblocks=self.case.mkblocks)
 
     def _write_restart(self, part: int):
