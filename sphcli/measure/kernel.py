@@ -162,7 +162,7 @@ def interpolate(points, pos, vol, mass, fields, h, data2d, kclimit=0.5, dummy=0.
     return out, s0, ms, near
 
 
-def periodic_images(pos: np.ndarray, constants, reach: float) -> np.ndarray | None:
+def periodic_images(pos: np.ndarray, constants, reach: float) -> tuple[np.ndarray, np.ndarray] | None:
     """Rows to append so that a kernel sum near a periodic boundary sees the particles across it.
 
     ``constants`` of a periodic run carry ``periodic_lo`` and ``period`` (3 values, period 0 on an axis that is not
