@@ -25,12 +25,16 @@ from solver.kernels import kernel_functions
 from solver.terms.density_diffusion import ddt_function, ddt_off_near_boundary
 from solver.terms.viscosity import viscosity_function
 
+from . import pair_loop_2d
 from .neighbours import cell_coords, cell_row_range, neighbour_window, pick_window, wrap_windows
 from .jitcache import stable_cache
 
 
 @functools.lru_cache(maxsize=None)
-def build_interaction(choices: Choices):
+def build_interaction(choices: Choices, two_phase: bool = True):
+    """(fluid_forces, bound_forces) for ``choices``. 2D scenes without periodicity, SPS or shifting get the
+    vectorised three-phase fluid loop of :mod:`.pair_loop_2d` (``two_phase=False``: this module's one-pass loop,
+    which every other scene uses; the tests compare the two)."""
     _, kernel_f = kernel_functions(choices.kernel)
     visc = viscosity_function("artificial" if choices.visco == "artificial" else "laminar")
     ddt = ddt_function(choices.ddt)
@@ -230,4 +234,7 @@ def build_interaction(choices: Choices):
             ar[i] = ari * rho[i]
             viscdt[i] = vdt
 
+    if two_phase and pair_loop_2d.applies(choices):
+        return (pair_loop_2d.build_fluid_forces_2d(kernel_f, visc, ddt, use_ddt, ddt_needs_no_boundary, reach),
+                stable_cache(bound_forces))
     return stable_cache(fluid_forces), stable_cache(bound_forces)

@@ -1,0 +1,60 @@
+"""The vectorised 2D fluid loop (solver/backends/cpu/pair_loop_2d.py) against the one-pass loop it replaces.
+
+Both loops take the same mid-run state of the 2D dam break (DualSPHysics's layout, dp 0.04, Fourtakas DDT,
+artificial viscosity, Wendland: the scene the CI already compiles) and must give the same accelerations, continuity
+terms and viscous dt terms to rounding: the three-phase loop only reorders the pair sums (reassociation), so 1e-12 of
+the largest value is a wide bound (measured 2e-15 at dp 0.01). coefh 2.5 puts ~150 neighbours within 2h, more than
+the loop's 64-row buffer, so the flush in the middle of the scan is exercised too. A wrong term, a lost pair or a
+padding row that contributes shows as a difference of order 1e-3 or more.
+"""
+import numpy as np
+import pytest
+
+from solver.backends.cpu import pair_loop_2d
+from solver.backends.cpu.interaction import build_interaction
+from sphcli.run.runner import Run
+from sphcli.validation.cases import prepare
+
+
+def _no_gauges(root):
+    sp = root.find("execution/special")
+    if sp is not None:
+        sp.getparent().remove(sp)
+
+
+@pytest.mark.parametrize("coefh", [1.0, 2.5])
+def test_two_phase_loop_equals_the_one_pass_loop(tmp_path, coefh):
+    out = prepare("dambreak2d", tmp_path, "case", dp=0.04, constants={"coefh": coefh},
+                  parameters={"TimeMax": 1.0, "TimeOut": 1.0, "DensityDT": 2}, xml_edit=_no_gauges)
+    sim = Run(out, threads=1, progress=False, log=lambda *a: None, overwrite=True).sim
+    for _ in range(30):               # a moving, compressed state: every term non-zero
+        sim.step()
+    ch = sim.cfg.choices
+    assert pair_loop_2d.applies(ch)
+    assert sim.backend.fluid_forces is build_interaction(ch)[0]        # the run uses the two-phase loop
+    one_pass = build_interaction(ch, two_phase=False)[0]
+    assert one_pass is not sim.backend.fluid_forces
+    outs = []
+    for fn in (one_pass, sim.backend.fluid_forces):
+        sim.ace[:] = np.nan
+        sim.ar[:] = np.nan
+        sim.viscdt[:] = np.nan
+        fn(sim.pos, sim.vel, sim.rho, sim.press, sim.cell, sim.nbound, sim.n, sim.fcs, sim.bcs, sim.g, sim.C,
+           sim.ace, sim.ar, sim.viscdt, *sim._pair_arrays)
+        fl = slice(sim.nbound, sim.n)
+        outs.append((sim.ace[fl].copy(), sim.ar[fl].copy(), sim.viscdt[fl].copy()))
+    for name, a, b in zip(("ace", "ar", "viscdt"), outs[0], outs[1]):
+        assert np.all(np.isfinite(b)), name
+        scale = np.abs(a).max()
+        assert scale > 0, name
+        assert np.abs(a - b).max() <= 1e-12 * scale, (name, np.abs(a - b).max() / scale)
+
+
+def test_which_scenes_take_the_two_phase_loop():
+    from solver.config import Choices
+    assert pair_loop_2d.applies(Choices(dim=2))
+    assert pair_loop_2d.applies(Choices(dim=2, kernel="cubic", visco="laminar", ddt="molteni"))
+    assert not pair_loop_2d.applies(Choices(dim=3))
+    assert not pair_loop_2d.applies(Choices(dim=2, periodic=(True, False, False)))
+    assert not pair_loop_2d.applies(Choices(dim=2, visco="laminar_sps"))
+    assert not pair_loop_2d.applies(Choices(dim=2, shifting="full"))
