@@ -101,7 +101,8 @@ def plot_pareto(results, metric: str, varied: list[str], path, reference=None):
         ax.set_xlabel("wall time of the run [s]")
         ax.set_ylabel(metric + ("" if reference is None else " vs the reference run"))
         ax.set_title(f"{metric} against run time" + ("" if key is None else f" (by {key})")
-                     + ("" if reference is None else f"\nreference {reference} (not measurements)"), fontsize=10)
+                     + ("" if reference is None else f"\nreference: run {reference.rsplit('-', 1)[0]}\n(a run, not measurements)"),
+                     fontsize=9)
         if runs:
             ax.legend(fontsize=8)
         else:
