@@ -93,10 +93,12 @@ def test_make_smoke_pipeline_writes_every_file():
     assert "smoke: all" in res.stdout and "files present" in res.stdout
 
 
-@pytest.mark.parametrize("dp", [0.1, 0.05])
+@pytest.mark.parametrize("dp", [0.14, 0.1, 0.05])
 def test_gencase_mdbc_normals_valid_at_the_makefile_resolutions(tmp_path, dp):
-    # the default main job (dp 0.1) and the finer DP=0.05 must pass gencase's normal validation (every boundary
-    # normal finite, unit, bdist > 0, wet ones facing the fluid): a regression of both failed once
+    # the default main job (dp 0.1), the finer DP=0.05 and Appendix B's dp 0.14 must pass gencase's normal
+    # validation (every boundary normal finite, unit, bdist > 0, wet ones facing the fluid): a regression of dp 0.1
+    # and 0.05 failed once; dp 0.14 failed on one wedge node 2 dp behind the wet face, within 2h of the water, whose
+    # nearest face is the dry back (it now takes the wet-facing normal of its placed neighbours)
     xml = tmp_path / "CaseCIEM_Def.xml"
     make_case.main(["--dp", str(dp), "--tmax", "1", "--out", str(xml)])
     res = gencase(load_case_def(xml), tmp_path / "out")

@@ -266,6 +266,7 @@ def compute(case, pos, keys, is_bound, constants) -> tuple[np.ndarray, np.ndarra
         normal[ib[left]] = nn
         bdist[ib[left]] = dd
         how["from particles"] = int(left.sum())
+        _propagate_from_placed(pb, pf, normal, bdist, ib, left, dp, how)
     # a layer-0 node of a sloping bed can sit up to dp/2 above the drawn surface, on the fluid side of the interface
     # estimate (bdist <= 0): keep its normal and put its ghost node dp/2 away along it (bdist = dp/4)
     nb_, bb_ = normal[ib], bdist[ib]
@@ -292,6 +293,55 @@ def compute(case, pos, keys, is_bound, constants) -> tuple[np.ndarray, np.ndarra
             bdist[ib[dry]] = bb_[placed[near]]
             how["dry, from the nearest placed particle"] = int(dry.sum())
     return normal, bdist, how
+
+
+def _placed(normal, bdist):
+    return np.all(np.isfinite(normal), axis=1) & np.isfinite(bdist) & (bdist > 0) & (np.abs(normal).sum(axis=1) > 0)
+
+
+def _propagate_from_placed(pb, pf, normal, bdist, ib, left, dp, how, passes=10):
+    """Particles the particle rule left without a normal take it from the placed boundary particles within 1.5 dp
+    whose normal faces the water this particle sees (its nearest fluid particle): their mean normal, and their
+    distance plus the offset along it, layer by layer. The case: an interior node of a filled paddle whose nearest
+    face is the dry back face, with the water within 2h through its front face (the CIEM wedge at dp 0.14, node
+    (-0.28, 0.28)); the particle rule alone sees only the particles it was given."""
+    from scipy.spatial import cKDTree
+    nb_, bb_ = normal[ib], bdist[ib]
+    todo = left & ~_placed(nb_, bb_)
+    if not todo.any() or not len(pf):
+        return
+    _, near = cKDTree(pf).query(pb)
+    water = pf[near] - pb                 # towards the nearest fluid particle
+    fixed = 0
+    for _ in range(passes):
+        ok = _placed(nb_, bb_)
+        if not todo.any() or not ok.any():
+            break
+        src = np.flatnonzero(ok)
+        tree = cKDTree(pb[src])
+        newly = []
+        for i, lst in zip(np.flatnonzero(todo), tree.query_ball_point(pb[todo], 1.5 * dp)):
+            if not lst:
+                continue
+            w = src[lst]
+            w = w[nb_[w] @ water[i] > 0]
+            if not len(w):
+                continue
+            m = nb_[w].mean(axis=0)
+            ln = np.linalg.norm(m)
+            if ln == 0:
+                continue
+            m /= ln
+            newly.append((i, m, float(np.mean(bb_[w] + (pb[w] - pb[i]) @ m))))
+        if not newly:
+            break
+        for i, m, d in newly:
+            nb_[i], bb_[i] = m, d
+            todo[i] = False
+        fixed += len(newly)
+    if fixed:
+        normal[ib], bdist[ib] = nb_, bb_
+        how["from the placed neighbours"] = fixed
 
 
 def validate(pos, normal, bdist, is_bound, idp, h, vtk_path) -> None:
