@@ -278,7 +278,7 @@ def compute(case, pos, keys, is_bound, constants) -> tuple[np.ndarray, np.ndarra
     # normal of its nearest placed neighbour: its ghost sees no fluid, so only a usable vector is needed.
     # Wet particles that could not be placed are left for validate() to report.
     nb_, bb_ = normal[ib], bdist[ib]
-    unplaced = ~(np.all(np.isfinite(nb_), axis=1) & np.isfinite(bb_) & (bb_ > 0))
+    unplaced = ~_placed(nb_, bb_)
     if unplaced.any() and (~unplaced).any():
         h2 = 2.0 * float(constants["h"])
         dry = unplaced.copy()
@@ -296,7 +296,9 @@ def compute(case, pos, keys, is_bound, constants) -> tuple[np.ndarray, np.ndarra
 
 
 def _placed(normal, bdist):
-    return np.all(np.isfinite(normal), axis=1) & np.isfinite(bdist) & (bdist > 0) & (np.abs(normal).sum(axis=1) > 0)
+    """A usable normal: finite, with a finite positive distance (the rules give a NaN distance to what they cannot
+    place, and the propagation takes only sources that face the water, so a zero vector is never a source)."""
+    return np.all(np.isfinite(normal), axis=1) & np.isfinite(bdist) & (bdist > 0)
 
 
 def _propagate_from_placed(pb, pf, normal, bdist, ib, left, dp, how, passes=10):
