@@ -97,6 +97,20 @@ Visco = 0.02
     assert '<coefh value="1.8"' in (Path(tasks[6]["run_dir"]) / "CaseDambreak2D_Def.xml").read_text()
 
 
+def test_a_spec_that_varies_one_more_parameter_finds_the_runs_already_made(tmp_path):
+    """Adding coefh runs to a dp x Visco spec renames every run id (the readable part lists the varied parameters);
+    the runs whose case file is unchanged must keep their folders, or the sweep would run them again."""
+    first = BASE + "[set]\nTimeMax = 0.2\n[grid]\ndp = [0.05]\ncoefh = [1.3]\nVisco = [0.01, 0.02]\n"
+    tasks1 = engine.prepare(load_spec(write_spec(tmp_path, first)))
+    (Path(tasks1[0]["run_dir"]) / task.DONE).write_text("{}")
+    more = first + "[[runs]]\ndp = 0.05\nVisco = 0.01\ncoefh = 1.8\n"
+    tasks2 = engine.prepare(load_spec(write_spec(tmp_path, more)))
+    assert [t["run_id"] for t in tasks2[:2]] == [t["run_id"] for t in tasks1]
+    assert tasks2[2]["run_id"].startswith("coefh1.8_Visco0.01-")
+    assert sorted(p.name for p in (tmp_path / "s" / engine.RUNS).iterdir() if p.is_dir()) == \
+        sorted(t["run_id"] for t in tasks2)
+
+
 def test_pareto_front_of_known_points():
     cost = [1.0, 2.0, 3.0, 2.0, 4.0, float("nan"), 0.5]
     err = [0.5, 0.3, 0.3, 0.6, 0.1, 0.0, None]

@@ -68,6 +68,17 @@ def _label(value) -> str:
     return re.sub(r"[^A-Za-z0-9.+-]", "_", str(value))[:24]
 
 
+def _existing_run_id(runs_dir: Path, digest: str, case_name: str, text: bytes) -> str | None:
+    """The folder of a run with this very case file under another name, if there is one. The readable part of a run
+    id lists the varied parameters, so adding a varied parameter to a spec renames every run; the hash does not
+    change, and the runs already done must be found by it rather than run again."""
+    for d in sorted(runs_dir.glob(f"*-{digest}")):
+        xml = d / f"{case_name}_Def.xml"
+        if d.is_dir() and xml.is_file() and xml.read_bytes() == text:
+            return d.name
+    return None
+
+
 def prepare(spec: SweepSpec) -> list[dict]:
     """Write each run's case file into its folder (once) and return the tasks, in spec order."""
     from sphcli.validation.cases import GEOMETRY_SUFFIXES, edit_case
@@ -98,7 +109,7 @@ def prepare(spec: SweepSpec) -> list[dict]:
             scratch.unlink(missing_ok=True)
         digest = hashlib.sha1(text).hexdigest()[:8]
         readable = "_".join(f"{k}{_label(rs.params[k])}" for k in varied if k in rs.params) or "run"
-        run_id = f"{readable}-{digest}"
+        run_id = _existing_run_id(runs_dir, digest, case_name, text) or f"{readable}-{digest}"
         run_dir = (runs_dir / run_id).resolve()
         xml = run_dir / f"{case_name}_Def.xml"
         if not xml.is_file() or xml.read_bytes() != text:
