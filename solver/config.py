@@ -31,6 +31,7 @@ class Choices:
     cell_div: int = 2               # cells of size 2h/cell_div: 1 (2h) or 2 (h, the default: fewer distance checks)
     periodic: tuple = (False, False, False)   # periodic axes x, y (z is not supported): the pair loop's wrap windows
     shifting: str = "none"          # "none" | "nobound" | "nofixed" | "full" (DualSPHysics's Shifting 0-3)
+    slip: str = "dbc"               # mDBC boundary velocity: "dbc" (SlipMode 1, prescribed) | "noslip" (2)
 
 
 class Constants(NamedTuple):

@@ -1,5 +1,5 @@
 """mDBC: the ghost-node kernel (first-order exact on a linear field, Shepard/rho0 fallbacks), what a scene allocates,
-normals following the sort, gencase normals only for Boundary 2 (never in run part files), SlipMode refusal, and
+normals following the sort, gencase normals only for Boundary 2 (never in run part files), SlipMode 3 refusal, and
 the normals validation error with its VTK."""
 import numpy as np
 import pytest
@@ -14,10 +14,11 @@ from sphcli.validation.cases import prepare
 DP = 0.02
 
 
-def _cfg(boundary="mdbc", step="symplectic", visco="artificial", dim=2, dmin=(-0.2, 0, -0.2), dmax=(1.2, 0, 1.2)):
+def _cfg(boundary="mdbc", step="symplectic", visco="artificial", dim=2, dmin=(-0.2, 0, -0.2), dmax=(1.2, 0, 1.2),
+         slip="dbc"):
     h = 1.0 * np.sqrt(2) * DP
     b = 20.0 ** 2 * 9.81 * 1.0 * 1000 / 7
-    return SolverConfig(choices=Choices(dim=dim, boundary=boundary, step=step, visco=visco), dp=DP, h=h,
+    return SolverConfig(choices=Choices(dim=dim, boundary=boundary, step=step, visco=visco, slip=slip), dp=DP, h=h,
                         c0=float(np.sqrt(7 * b / 1000)), rhop0=1000.0, gamma=7.0, b=b, gravity=(0, 0, -9.81),
                         massfluid=1000 * DP ** 2, massbound=1000 * DP ** 2, domain_min=dmin, domain_max=dmax)
 
@@ -57,6 +58,31 @@ def test_mdbc_kernel_first_order_exact_on_linear_density():
     # the normals followed the boundary sort: each particle still has its own (by id)
     assert np.allclose(sim.bound_bdist, bdist[sim.idp[:nb]])
     assert np.allclose(sim.bound_normal, normals[sim.idp[:nb]])
+
+
+def test_noslip_mirrors_a_linear_shear_flow_through_the_interface():
+    """SlipMode 2: v_b = 2 v_wall - v_g with v_g the first-order velocity at the ghost node. For a shear flow
+    u = S (z - z_w) over a fixed floor (layers at z = 0, -dp, ...; interface z_w = dp/2) the ghost of a
+    particle at z_b lies at 2 z_w - z_b, so v_b = -S (z_w - z_b) = S (z_b - z_w): the same line continued through the
+    wall, exactly (the first-order system is exact on a linear field). A Shepard velocity at the ghost would not
+    be (the wall cuts the ghost's support): this test fails with it."""
+    pos, rho, is_bound, normals, bdist = _floor_scene()
+    n = len(pos)
+    zw = DP / 2
+    S = 3.0
+    vel = np.zeros((n, 3))
+    vel[~is_bound, 0] = S * (pos[~is_bound, 2] - zw)
+    vel[~is_bound, 2] = 0.0
+    sim = Simulation(_cfg(slip="noslip"), pos, vel, rho, np.arange(n), is_bound, normals=normals, bdist=bdist)
+    sim._interact()
+    nb = sim.nbound
+    p = sim.pos[:nb]
+    mid = (p[:, 0] > 0.2) & (p[:, 0] < 0.55)          # full kernel support at the ghost node
+    assert np.allclose(sim.vel[:nb][mid, 0], S * (p[mid, 2] - zw), rtol=0, atol=1e-9)
+    assert np.allclose(sim.vel[:nb][mid, 2], 0.0, atol=1e-9)
+    # the fixed wall's own velocity stays 0: a second interaction gives the same mirror, not a mirror of a mirror
+    sim._interact()
+    assert np.allclose(sim.vel[:nb][mid, 0], S * (sim.pos[:nb][mid, 2] - zw), rtol=0, atol=1e-9)
 
 
 def test_mdbc_fallbacks_shepard_and_rho0():
@@ -114,9 +140,9 @@ def test_gencase_normals_only_for_mdbc_and_not_in_parts(tmp_path):
     assert read_particles(next(dbc.glob("*.h5"))).extra == {}
 
 
-def test_slipmode_other_than_1_refused(tmp_path):
-    out = prepare("hydrostatic2d_mdbc", tmp_path, "s", dp=0.05, parameters={"SlipMode": 2, "TimeMax": 0.01})
-    with pytest.raises(NotSupportedError, match="SlipMode = 2"):
+def test_slipmode_3_free_slip_refused(tmp_path):
+    out = prepare("hydrostatic2d_mdbc", tmp_path, "s", dp=0.05, parameters={"SlipMode": 3, "TimeMax": 0.01})
+    with pytest.raises(NotSupportedError, match="SlipMode = 3"):
         Run(out, threads=1, progress=False, log=lambda *a: None)
 
 

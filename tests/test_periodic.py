@@ -9,6 +9,11 @@
   dp plus a margin, not the issue's 2 % (not reached at the resolutions this machine allows; see the note).
   Periodicity itself is exact: every row of fluid particles moves at one velocity (spread < 1e-6 u_max) and
   every particle stays inside [min, min + L).
+* the same channel with mDBC walls and no-slip (Boundary 2, SlipMode 2; the ghost nodes see across the periodic
+  side, gencase's normals know the plates run through it): the wall is the interface, dp/2 beyond the boundary
+  particles, so the analytic channel is H - dp wide. Measured 2.6 % of u_max at t = 5 s, 1.9 % at t = 2 s (this
+  test), the SPH profile faster than the analytic one; the laminar operator itself (DualSPHysics's, with
+  eta^2 = 0.01 h^2) gives 0.980 of the exact Laplacian of z^2 on this lattice, which is most of it. Tolerance 3 %.
 """
 from __future__ import annotations
 
@@ -94,3 +99,38 @@ def test_poiseuille_in_a_periodic_channel(tmp_path):
     assert d.constants["periodic_lo"][0] == pytest.approx(-0.5 * DP)
     u_side = measure_part(d, np.array([[-0.5 * DP, 0.0, 0.5 * H]]), ["vel"], warn_outside=False)["vel"][0, 0]
     assert u_side == pytest.approx(prof[len(prof) // 2], rel=0.02)
+
+
+def test_poiseuille_with_mdbc_noslip_walls(tmp_path):
+    tmax = 2.0
+    case = CASE.replace('<parameter key="XPeriodicIncZ" value="0"/>',
+                        '<parameter key="XPeriodicIncZ" value="0"/><parameter key="Boundary" value="2"/>'
+                        '<parameter key="SlipMode" value="2"/>')
+    case = case.replace(f'<parameter key="TimeMax" value="{TMAX}"/>', f'<parameter key="TimeMax" value="{tmax}"/>')
+    assert 'key="Boundary" value="2"' in case and f'value="{tmax}"' in case
+    (tmp_path / "P_Def.xml").write_text(case)
+    out = tmp_path / "out"
+    gencase(load_case_def(tmp_path / "P_Def.xml"), out)
+    init = read_particles(out / "P.h5")
+    b = init.type != 3
+    assert np.allclose(np.abs(init.extra["normal"][b][:, 2]), 1.0)       # no end faces at the periodic sides
+    assert np.allclose(init.extra["bdist"][b], np.abs(np.where(init.pos[b, 2] < H / 2, DP / 2 - init.pos[b, 2],
+                                                                init.pos[b, 2] - (H - DP / 2))))
+    Run(out, progress=False, log=lambda *a: None).run()
+    width = H - DP                                   # interfaces at z = dp/2 and H - dp/2
+    umax = GX * width * width / (8 * NU)
+    for _, p in list_parts(out)[1:]:
+        d = read_particles(p)
+        fl = d.type == 3
+        assert fl.sum() == 570
+        z, u = d.pos[fl, 2], d.vel[fl, 0]
+        rows = np.round(z / DP).astype(int)
+        ks = np.unique(rows)
+        prof = np.array([u[rows == k].mean() for k in ks])
+        zeta = ks * DP - DP / 2
+        exact = GX / (2 * NU) * zeta * (width - zeta)
+        for n in range(1, 200, 2):
+            exact -= 4 * GX * width ** 2 / (NU * math.pi ** 3 * n ** 3) * np.sin(n * math.pi * zeta / width) \
+                * math.exp(-n * n * math.pi ** 2 * NU * d.time / width ** 2)
+        err = np.abs(prof - exact).max() / umax
+        assert err < 0.03, (d.time, err)

@@ -97,8 +97,10 @@ class Backend:
         raise NotImplementedError
 
     # ---- boundary models and features
-    def mdbc_density(self, pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code):
-        """mDBC: the boundary densities from their ghost nodes (:mod:`solver.boundary.mdbc`)."""
+    def mdbc_density(self, pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit,
+                     rhomax, code):
+        """mDBC: the boundary densities (and with no-slip the boundary velocities) from their ghost nodes
+        (:mod:`solver.boundary.mdbc`)."""
         raise NotImplementedError
 
     def sps_tau(self, gradvel, rho, start, end, C, tau):

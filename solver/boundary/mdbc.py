@@ -30,9 +30,22 @@ hitting a slope (cases/mdbc_bed2d) extrapolated a poorly determined gradient to 
 with it a still fluid is still reproduced exactly (the tests check a linear field to 1e-6).
 
 As with DBC the result is never below rho0 (our choice, documented: it keeps walls from pulling on the fluid at a
-free surface where the extrapolation can undershoot). SlipMode 1 (the only one supported): the boundary velocity
-stays the prescribed one (0 for fixed walls, the motion's for moving ones), so nothing else changes; the fluid sees
-boundary particles in the pair loop exactly as with DBC. The boundary continuity equation (DBC) is not used.
+free surface where the extrapolation can undershoot). The boundary continuity equation (DBC) is not used.
+
+Boundary velocity, DualSPHysics's ``SlipMode``:
+
+* 1 (``Choices.slip == "dbc"``): the prescribed one (0 for fixed walls, the motion's for moving ones); the fluid sees
+  boundary particles in the pair loop exactly as with DBC.
+* 2 (``"noslip"``, English et al. 2022, Sect. 2.3): the same walk over the ghost's fluid neighbours also gives the
+  Shepard velocity ``v_g = sum V_j W v_j / sum V_j W``, and the boundary particle takes ``v_b = 2 v_wall - v_g``,
+  the velocity mirrored through the interface, so that the velocity interpolated across it is v_wall there. The
+  pair loop's viscous (and continuity) terms then see a wall that sticks at the interface, half a dp beyond the
+  boundary particles, instead of a layer of particles at rest. v_wall is the motion's velocity for moving
+  particles and 0 for fixed ones. A ghost with no fluid around it gives v_b = v_wall.
+* 3 (free slip) is refused by name at run (sphcli.run.config).
+
+Periodic scenes: the ghost node of a wall particle near a periodic side sees the fluid across it (the wrapped cell
+windows of the pair loops; a ghost beyond the side is first brought back into the period).
 
 Arrays (boundary block, matched by id on a resume): ``bound_normal`` (nbound, 3) and ``bound_bdist`` (nbound,), from
 the constructor's ``normals`` / ``bdist`` (gencase); they follow the boundary sort (moving particles translate, so
@@ -47,6 +60,7 @@ import numpy as np
 from solver.features.base import ArraySpec, Feature
 
 DET_LIMIT = 1e-3
+NO_MOTION = np.empty(0, np.int64)     # bound_obj of a scene without moving boundaries
 
 
 def check_normals(normal, bdist, nbound: int) -> None:
@@ -85,10 +99,13 @@ class MDBC(Feature):
         return {"bound_normal": normal, "bound_bdist": bdist}
 
     def before_interaction(self, sim, t: float, step_start: bool):
-        """Boundary densities from the ghost nodes (the boundary continuity equation is not used)."""
+        """Boundary densities (with no-slip also velocities) from the ghost nodes (the boundary continuity equation
+        is not used). Runs after the motion feature, which has just put the moving particles' own velocity in vel."""
         a = sim.arrays
-        sim.backend.mdbc_density(sim.pos, sim.rho, a["bound_normal"], a["bound_bdist"], sim.nbound, sim.fcs, sim.g,
-                                 sim.C, self.det_limit, self.sum_limit, sim.cfg.rhopout_max, sim.code)
+        bound_obj = a["bound_obj"] if "bound_obj" in a else NO_MOTION   # the motion feature's, when there is one
+        sim.backend.mdbc_density(sim.pos, sim.vel, sim.rho, a["bound_normal"], a["bound_bdist"], bound_obj,
+                                 sim.nbound, sim.fcs, sim.g, sim.C, self.det_limit, self.sum_limit,
+                                 sim.cfg.rhopout_max, sim.code)
 
     def diagnostics(self, sim) -> dict:
         return {"boundary": "mdbc", "det_limit": self.det_limit, "sum_limit": self.sum_limit}

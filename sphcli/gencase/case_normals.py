@@ -87,12 +87,20 @@ def _block_box(pb, sh, dp, twod, is_wall_face):
     tied = dist <= dmin[:, None] + 1e-9 * dp
     d = np.where(tied & np.isfinite(dist), dist, 0.0)
     vec = np.einsum("nf,nfa->na", d, sgn)
-    return N._unit(vec)
+    nn, ln = N._unit(vec)
+    # the middle layer of a block with an odd number of layers is as far from two opposite faces: their vectors
+    # cancel and leave no direction (a rounding residue of ~1e-18 m), so the box cannot place it; the fluid-side
+    # rules of compute() do
+    cancelled = ln < 0.5 * np.where(np.isfinite(dmin), dmin, 0.0)
+    ln = np.where(cancelled, np.nan, ln)
+    return nn, ln
 
 
-def _exposed_face_test(case, sh, dp, bound_keys):
+def _exposed_face_test(case, sh, dp, bound_keys, period=None):
     """is_wall_face(axis, side): most lattice nodes one dp beyond the block's outer layer on that face are not
-    boundary (fluid or void)."""
+    boundary (fluid or void). ``period``: per axis (low end, length) of a periodic axis, else None; there the nodes
+    beyond a face are looked for across the periodic side (a plate that runs through a periodic channel meets its
+    own other end: its end faces are not walls)."""
     lat = case.lattice
     layers = sh.get("layers") or [0.0]
     dmax = max(layers)
@@ -100,7 +108,11 @@ def _exposed_face_test(case, sh, dp, bound_keys):
     hi = np.array(sh["hi"], float) + dmax * dp
 
     def test(a, side):
-        p = lat.plane_index(a, (lo[a] - dp) if side == 0 else (hi[a] + dp))
+        x = (lo[a] - dp) if side == 0 else (hi[a] + dp)
+        if period is not None and period[a] is not None:
+            p0, length = period[a]
+            x = p0 + (x - p0) % length
+        p = lat.plane_index(a, x)
         if p is None:
             return False                  # beyond the domain: nothing there
         ranges = [lat.index_range(b, lo[b], hi[b]) for b in range(3)]
@@ -223,6 +235,25 @@ def compute(case, pos, keys, is_bound, constants) -> tuple[np.ndarray, np.ndarra
     own = owners(case, keys[ib])
     bound_keys = keys[ib]
     axes = [0, 2] if twod else [0, 1, 2]
+    # periodic axes: (low end, period) as the run takes them (the particles' extent plus dp, DualSPHysics's rule)
+    from sphcli.casedef.parameters import periodic_axes
+    per = periodic_axes(case.parameters)
+    period = [(float(pos[:, a].min()) - 0.5 * dp, float(np.ptp(pos[:, a])) + dp) if per[a] and n else None
+              for a in range(3)] if any(per) else None
+    # the fluid as the boundary sees it: on a periodic axis, with the images (one period away) of the fluid within
+    # 4 dp of either side, so that a wall particle at a periodic side finds the water across it
+    pf_real = pf
+    if period is not None:
+        extra = [pf]
+        for a, pa in enumerate(period):
+            if pa is None:
+                continue
+            p0, length = pa
+            for near_side, shift in ((pf[:, a] < p0 + 4 * dp, length), (pf[:, a] >= p0 + length - 4 * dp, -length)):
+                img = pf[near_side].copy()
+                img[:, a] += shift
+                extra.append(img)
+        pf = np.concatenate(extra)
     left = np.zeros(len(ib), bool)
     for o in np.unique(own):
         sel = own == o
@@ -231,14 +262,14 @@ def compute(case, pos, keys, is_bound, constants) -> tuple[np.ndarray, np.ndarra
         if sh is not None and sh["kind"] == "box":
             sh = dict(sh, lo=_snap(sh["lo"], case, dp), hi=_snap(sh["hi"], case, dp))
             lo, hi = sh["lo"], sh["hi"]
-            inside = np.ones(len(pf), bool)
+            inside = np.ones(len(pf_real), bool)
             for a in axes:
-                inside &= (pf[:, a] > lo[a]) & (pf[:, a] < hi[a])
+                inside &= (pf_real[:, a] > lo[a]) & (pf_real[:, a] < hi[a])
             if inside.any():
                 nn, dd = _tank_box(p, sh, dp, twod)
                 tag = "box (tank)"
             else:
-                nn, dd = _block_box(p, sh, dp, twod, _exposed_face_test(case, sh, dp, bound_keys))
+                nn, dd = _block_box(p, sh, dp, twod, _exposed_face_test(case, sh, dp, bound_keys, period))
                 tag = "box (block)"
         elif sh is not None and sh["kind"] == "mesh":
             nn, dd = _mesh_normals(p, sh["geom"], dp, twod, y2d, _mesh_offset(sh))

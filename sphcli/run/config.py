@@ -97,10 +97,12 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2,
                                 f"0 none, 1 ignore boundaries, 2 ignore fixed boundaries, 3 full",
                                 file=str(case.xml_path), element="parameter")
     boundary = _choice(BOUNDARY, "Boundary", params)
-    if boundary == "mdbc" and int(params.get("SlipMode") or 1) != 1:
-        raise NotSupportedError(f"SlipMode = {params['SlipMode']} (mDBC {'no-slip' if int(params['SlipMode']) == 2 else 'free-slip'}) "
-                                f"is not supported yet; only SlipMode 1 (boundary velocity prescribed, as DBC)",
+    slip_mode = int(params.get("SlipMode") or 1)
+    if boundary == "mdbc" and slip_mode == 3:
+        raise NotSupportedError("SlipMode = 3 (mDBC free slip) is not supported yet; only SlipMode 1 (boundary "
+                                "velocity prescribed, as DBC) and 2 (no-slip)",
                                 file=str(case.xml_path), element="parameter")
+    slip = "noslip" if boundary == "mdbc" and slip_mode == 2 else "dbc"
     dim = 2 if c.data2d else 3
     from sphcli.casedef.parameters import periodic_axes
     periodic = periodic_axes(params)
@@ -109,15 +111,12 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2,
                                 element="parameter")
     if dim == 2 and periodic[1]:
         raise UserError("a 2D case cannot be periodic in y (DualSPHysics refuses it too)", file=str(case.xml_path))
-    if any(periodic) and boundary == "mdbc":
-        raise NotSupportedError("mDBC (Boundary = 2) with periodic boundaries is not supported yet: use DBC",
-                                file=str(case.xml_path), element="parameter")
     if any(periodic) and extent is None:
         raise UserError("a periodic case needs the particles' extent for its period", file=str(case.xml_path))
     choices = Choices(dim=dim, kernel=_choice(KERNELS, "Kernel", params),
                       visco=_choice(VISCO, "ViscoTreatment", params), ddt=_choice(DDT, "DensityDT", params),
                       boundary=boundary, step=_choice(STEP, "StepAlgorithm", params), cell_div=cell_div,
-                      periodic=periodic, shifting=SHIFT_MODES.get(shift_code, "none"))
+                      periodic=periodic, shifting=SHIFT_MODES.get(shift_code, "none"), slip=slip)
     for key in ("TimeMax", "TimeOut", "Visco"):
         if params.get(key) is None:
             raise UserError(f"parameter {key} is required", file=str(case.xml_path))

@@ -70,11 +70,12 @@ class CpuBackend(Backend):
     def step_maxima(self, ace, vel, viscdt, fstart, vstart, end):
         return integ.step_maxima(ace, vel, viscdt, fstart, vstart, end, self.nchunk)
 
-    def mdbc_density(self, pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code):
+    def mdbc_density(self, pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit,
+                     rhomax, code):
         if self._mdbc is None:                       # built for mDBC scenes only
             from .mdbc import build_mdbc
             self._mdbc = build_mdbc(self.choices)
-        self._mdbc(pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code)
+        self._mdbc(pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code)
 
 
 def set_threads(n: int | None):

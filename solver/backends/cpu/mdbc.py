@@ -3,7 +3,9 @@
 
 :func:`build_mdbc` compiles ``mdbc_density`` per :class:`solver.config.Choices` (kernel, dimension, cell reach); it
 is only built for scenes with ``boundary == "mdbc"``. The ghost node's neighbours are walked with the shared
-:func:`.neighbours.neighbour_window` / :func:`.neighbours.cell_row_range`.
+:func:`.neighbours.neighbour_window` / :func:`.neighbours.cell_row_range`, and across periodic sides with the wrapped
+windows of :func:`.neighbours.wrap_windows` (a ghost node beyond a periodic side is first brought back into the
+period). With ``slip == "noslip"`` the same walk also sums the Shepard velocity at the ghost node.
 """
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ from solver.codes import BOUND_OUT
 from solver.config import Choices
 from solver.kernels import kernel_functions
 
-from .neighbours import cell_row_range, neighbour_window
+from .neighbours import cell_row_range, neighbour_window, pick_window, wrap_windows
 from .jitcache import stable_cache
 
 FIRST_ORDER_SUM = 0.5  # kernel sum at the ghost below which the gradient is not trusted (Shepard instead)
@@ -25,14 +27,21 @@ FIRST_ORDER_SUM = 0.5  # kernel sum at the ghost below which the gradient is not
 
 @functools.lru_cache(maxsize=None)
 def build_mdbc(choices: Choices):
-    """``mdbc_density(pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code)``."""
+    """``mdbc_density(pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit, rhomax,
+    code)``. ``vel`` and ``bound_obj`` (the moving object of each boundary particle, zero-length without motion) are
+    read and written only with no-slip."""
     kernel_w, kernel_f = kernel_functions(choices.kernel)
     three_d = choices.dim == 3
     reach = choices.cell_div
     m = 4 if three_d else 3
+    px, py = bool(choices.periodic[0]), bool(choices.periodic[1])
+    nwx = 3 if px else 1
+    nwy = 3 if py else 1
+    noslip = choices.slip == "noslip"
+    ncol = m + 1 + (3 if noslip else 0)   # no-slip: three more right-hand sides, the velocity components
 
     @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"})
-    def mdbc_density(pos, rho, normal, bdist, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code):
+    def mdbc_density(pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code):
         xmin, ymin, zmin, inv_cs = g[0], g[1], g[2], g[3]
         g_abs = math.sqrt(C.gx * C.gx + C.gy * C.gy + C.gz * C.gz)
         for i in nb.prange(nbound):
@@ -43,60 +52,89 @@ def build_mdbc(choices: Choices):
             gx = pos[i, 0] + ox
             gy = pos[i, 1] + oy
             gz = pos[i, 2] + oz
+            if px:                  # a ghost beyond a periodic side is the same point one period back
+                if gx >= xmin + g[7]:
+                    gx -= g[7]
+                elif gx < xmin:
+                    gx += g[7]
+            if py:
+                if gy >= ymin + g[8]:
+                    gy -= g[8]
+                elif gy < ymin:
+                    gy += g[8]
             ix = int(math.floor((gx - xmin) * inv_cs))
             iz = int(math.floor((gz - zmin) * inv_cs))
             iy = int(math.floor((gy - ymin) * inv_cs)) if three_d else 0
-            A = np.zeros((m, m + 1))
+            A = np.zeros((m, ncol))
             rmin = math.inf
             rmax = -math.inf        # augmented (matrix | right-hand side); unknowns rho, d/dx, (d/dy), d/dz
+            # no-slip: the ghost's velocity, first order (the same system, three more right-hand sides) or Shepard
+            vg = np.zeros(3)
             x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
+            xa1, xb1, xs1, xa2, xb2, xs2, ya1, yb1, ys1, ya2, yb2, ys2 = wrap_windows(ix, iy, reach, g, px, py)
             for cz in range(z_lo, z_hi + 1):
-                for cy in range(y_lo, y_hi + 1):
-                    j0, j1 = cell_row_range(fcs, cz, cy, x_lo, x_hi, g)
-                    for j in range(j0, j1):
-                        dx = gx - pos[j, 0]
-                        dz = gz - pos[j, 2]
-                        dy = gy - pos[j, 1] if three_d else 0.0
-                        r2 = dx * dx + dy * dy + dz * dz
-                        if r2 < C.four_h2:
-                            w = kernel_w(r2, C.h, C.kw)
-                            f = kernel_f(r2, C.h, C.kg)
-                            rj = rho[j]
-                            rmin = min(rmin, rj)
-                            rmax = max(rmax, rj)
-                            vj = C.massf / rj
-                            vw = vj * w
-                            if three_d:
-                                r0, r1, r2_ = dx, dy, dz
-                            else:
-                                r0, r1, r2_ = dx, dz, 0.0
-                            A[0, 0] += vw
-                            A[0, 1] -= vw * r0
-                            A[0, 2] -= vw * r1
-                            A[0, m] += C.massf * w
-                            # gradient rows: weights V F r_a
-                            vf = vj * f
-                            A[1, 0] += vf * r0
-                            A[1, 1] -= vf * r0 * r0
-                            A[1, 2] -= vf * r0 * r1
-                            A[1, m] += C.massf * f * r0
-                            A[2, 0] += vf * r1
-                            A[2, 1] -= vf * r1 * r0
-                            A[2, 2] -= vf * r1 * r1
-                            A[2, m] += C.massf * f * r1
-                            if three_d:
-                                A[0, 3] -= vw * r2_
-                                A[1, 3] -= vf * r0 * r2_
-                                A[2, 3] -= vf * r1 * r2_
-                                A[3, 0] += vf * r2_
-                                A[3, 1] -= vf * r2_ * r0
-                                A[3, 2] -= vf * r2_ * r1
-                                A[3, 3] -= vf * r2_ * r2_
-                                A[3, m] += C.massf * f * r2_
+                for wy in range(nwy):
+                    ya, yb, sy = pick_window(wy, y_lo, y_hi, ya1, yb1, ys1, ya2, yb2, ys2)
+                    for cy in range(ya, yb + 1):
+                        for wx in range(nwx):
+                            xa, xb, sx = pick_window(wx, x_lo, x_hi, xa1, xb1, xs1, xa2, xb2, xs2)
+                            j0, j1 = cell_row_range(fcs, cz, cy, xa, xb, g)
+                            for j in range(j0, j1):
+                                dx = gx - pos[j, 0] + sx
+                                dz = gz - pos[j, 2]
+                                dy = gy - pos[j, 1] + sy if three_d else 0.0
+                                r2 = dx * dx + dy * dy + dz * dz
+                                if r2 < C.four_h2:
+                                    w = kernel_w(r2, C.h, C.kw)
+                                    f = kernel_f(r2, C.h, C.kg)
+                                    rj = rho[j]
+                                    rmin = min(rmin, rj)
+                                    rmax = max(rmax, rj)
+                                    vj = C.massf / rj
+                                    vw = vj * w
+                                    if three_d:
+                                        r0, r1, r2_ = dx, dy, dz
+                                    else:
+                                        r0, r1, r2_ = dx, dz, 0.0
+                                    if noslip:
+                                        vf_ = vj * f
+                                        for c_ in range(3):
+                                            vc = vel[j, c_]
+                                            A[0, m + 1 + c_] += vw * vc
+                                            A[1, m + 1 + c_] += vf_ * r0 * vc
+                                            A[2, m + 1 + c_] += vf_ * r1 * vc
+                                            if three_d:
+                                                A[3, m + 1 + c_] += vf_ * r2_ * vc
+                                    A[0, 0] += vw
+                                    A[0, 1] -= vw * r0
+                                    A[0, 2] -= vw * r1
+                                    A[0, m] += C.massf * w
+                                    # gradient rows: weights V F r_a
+                                    vf = vj * f
+                                    A[1, 0] += vf * r0
+                                    A[1, 1] -= vf * r0 * r0
+                                    A[1, 2] -= vf * r0 * r1
+                                    A[1, m] += C.massf * f * r0
+                                    A[2, 0] += vf * r1
+                                    A[2, 1] -= vf * r1 * r0
+                                    A[2, 2] -= vf * r1 * r1
+                                    A[2, m] += C.massf * f * r1
+                                    if three_d:
+                                        A[0, 3] -= vw * r2_
+                                        A[1, 3] -= vf * r0 * r2_
+                                        A[2, 3] -= vf * r1 * r2_
+                                        A[3, 0] += vf * r2_
+                                        A[3, 1] -= vf * r2_ * r0
+                                        A[3, 2] -= vf * r2_ * r1
+                                        A[3, 3] -= vf * r2_ * r2_
+                                        A[3, m] += C.massf * f * r2_
             ksum = A[0, 0]
             rb = C.rhop0
             if ksum > 0.0 and ksum >= sum_limit:
                 shepard = A[0, m] / ksum
+                if noslip:
+                    for c_ in range(3):
+                        vg[c_] = A[0, m + 1 + c_] / ksum
                 # Gaussian elimination with partial pivoting; det = product of the pivots (sign by swaps)
                 det = 1.0
                 for c in range(m):
@@ -107,7 +145,7 @@ def build_mdbc(choices: Choices):
                             big = abs(A[r, c])
                             p = r
                     if p != c:
-                        for k in range(m + 1):
+                        for k in range(ncol):
                             t = A[c, k]
                             A[c, k] = A[p, k]
                             A[p, k] = t
@@ -118,7 +156,7 @@ def build_mdbc(choices: Choices):
                         break
                     for r in range(c + 1, m):
                         fac = A[r, c] / piv
-                        for k in range(c, m + 1):
+                        for k in range(c, ncol):
                             A[r, k] -= fac * A[c, k]
                 if abs(det) >= det_limit and ksum >= FIRST_ORDER_SUM:
                     sol0 = 0.0
@@ -140,6 +178,15 @@ def build_mdbc(choices: Choices):
                             s2 = val
                         else:
                             s3 = val
+                    if noslip:      # the velocity at the ghost itself (unknown 0 of each velocity column)
+                        xs = np.zeros(m)
+                        for col in range(m + 1, ncol):
+                            for c in range(m - 1, -1, -1):
+                                acc = A[c, col]
+                                for k in range(c + 1, m):
+                                    acc -= A[c, k] * xs[k]
+                                xs[c] = acc / A[c, c]
+                            vg[col - m - 1] = xs[0]
                     # extrapolate back to the particle: x_b - x_g = -(ox, oy, oz)
                     if three_d:
                         rb = sol0 - (s1 * ox + s2 * oy + s3 * oz)
@@ -155,6 +202,22 @@ def build_mdbc(choices: Choices):
                 rb = C.rhop0 if not math.isnan(rb) else rb
             rho[i] = rb
             code[i] = BOUND_OUT if not (rb <= rhomax) else 0
+            if noslip:
+                # v_b = 2 v_wall - v_g: the velocity varies linearly through the interface and is v_wall on it
+                # (English et al. 2022). v_wall: the motion's velocity, which the motion feature has just written
+                # into vel for moving particles; 0 for fixed ones (their vel holds the last mirrored value)
+                moving = bound_obj.shape[0] > 0 and bound_obj[i] >= 0
+                wx_ = vel[i, 0] if moving else 0.0
+                wy_ = vel[i, 1] if moving else 0.0
+                wz_ = vel[i, 2] if moving else 0.0
+                if ksum > 0.0 and ksum >= sum_limit:
+                    vel[i, 0] = 2.0 * wx_ - vg[0]
+                    vel[i, 1] = 2.0 * wy_ - vg[1] if three_d else 0.0
+                    vel[i, 2] = 2.0 * wz_ - vg[2]
+                else:               # no fluid at the ghost: the wall's own velocity
+                    vel[i, 0] = wx_
+                    vel[i, 1] = wy_
+                    vel[i, 2] = wz_
 
     return stable_cache(mdbc_density)
 
