@@ -111,6 +111,23 @@ def test_a_spec_that_varies_one_more_parameter_finds_the_runs_already_made(tmp_p
         sorted(t["run_id"] for t in tasks2)
 
 
+def test_report_writes_the_table_of_the_finished_runs_and_runs_nothing(tmp_path, sph_main):
+    """`sph sweep --report`: a stopped (or running) sweep is tabled from its DONE records; the others are pending
+    rows, and no run is started (no dask cluster, no run folder gains a part file)."""
+    spec_path = write_spec(tmp_path, BASE + "[set]\nTimeMax = 0.2\n[grid]\ndp = [0.05, 0.04]\n")
+    tasks = engine.prepare(load_spec(spec_path))
+    done = {"run_id": tasks[0]["run_id"], "params": tasks[0]["params"], "status": "done", "particles": 100,
+            "steps": 50, "wall_s": 2.0, "particle_steps_per_s": 2500.0, "metrics": {}}
+    (Path(tasks[0]["run_dir"]) / task.DONE).write_text(json.dumps(done))
+    code, out, err = sph_main("sweep", spec_path, "--report", "--quiet")
+    assert code == 0, (out, err)
+    assert "1 not finished (--report: not run)" in out
+    rows = list(csv.DictReader(open(tmp_path / "s" / "sweep.csv")))
+    assert [(r["run_id"], r["status"]) for r in rows] == [(tasks[0]["run_id"], "done"), (tasks[1]["run_id"], "pending")]
+    assert rows[0]["particles"] == "100" and rows[1]["particles"] == ""
+    assert not list(Path(tasks[1]["run_dir"]).glob("data/*"))
+
+
 def test_pareto_front_of_known_points():
     cost = [1.0, 2.0, 3.0, 2.0, 4.0, float("nan"), 0.5]
     err = [0.5, 0.3, 0.3, 0.6, 0.1, 0.0, None]

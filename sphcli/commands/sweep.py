@@ -17,9 +17,12 @@ import click
 @click.option("--retry-failed", is_flag=True, help="run the runs with a FAILED.json again (resuming where they "
               "stopped)")
 @click.option("--list", "list_only", is_flag=True, help="print the runs and their parameters; run nothing")
+@click.option("--report", "report_only", is_flag=True, help="write sweep.csv and the plot from the runs finished so "
+              "far (cross-run scores included once the reference is done); run nothing")
 @click.option("--list-metrics", is_flag=True, help="print the metric names a spec can use")
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def sweep_cmd(spec_path, out, scheduler, workers, threads, retry_failed, list_only, list_metrics, quiet):
+def sweep_cmd(spec_path, out, scheduler, workers, threads, retry_failed, list_only, report_only, list_metrics,
+              quiet):
     """Run the parameter sets of SPEC.toml (base case, [grid] / [[runs]], metrics, threads, time_limit), one dask task
     per run in OUT/runs/<run_id>/; write OUT/sweep.csv and OUT/sweep_pareto.png. A run with a DONE.json is not run
     again; an interrupted run resumes from its restart files."""
@@ -47,7 +50,7 @@ def sweep_cmd(spec_path, out, scheduler, workers, threads, retry_failed, list_on
         return
     from sphcli.sweep.engine import run_sweep
     res = run_sweep(spec, scheduler=scheduler, workers=workers, retry_failed=retry_failed, progress=not quiet,
-                    log=click.echo)
+                    log=click.echo, report_only=report_only)
     from sphcli.sweep.report import summary_lines
     for line in summary_lines(res, spec.metrics):
         click.echo(line)

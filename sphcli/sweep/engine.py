@@ -154,15 +154,19 @@ def _running_note(task: dict) -> str:
 
 
 def run_sweep(spec: SweepSpec, *, scheduler=None, workers=None, retry_failed=False, progress=True,
-              log=print) -> dict:
+              log=print, report_only=False) -> dict:
     """Run what is left of a sweep and write its reports. Returns {'results': [...in spec order], 'ran', 'skipped',
-    'failed', 'csv', 'png'}."""
+    'failed', 'csv', 'png'}. ``report_only``: run nothing, report the runs finished so far (the others are rows with
+    status ``pending``: a long sweep can be scored while it runs, or after it was stopped)."""
     tasks = prepare(spec)
     results, todo = {}, []
     for t in tasks:
         old = read_result(t["run_dir"])
         if old is not None and (old.get("status") == "done" or not retry_failed):
             results[t["run_id"]] = dict(old, skipped=True)
+        elif report_only:
+            results[t["run_id"]] = {"run_id": t["run_id"], "params": t["params"], "status": "pending",
+                                    "skipped": True}
         else:
             todo.append(dict(t, retry_failed=retry_failed))
     log(f"sweep {spec.path.name}: {len(tasks)} run{'s' * (len(tasks) != 1)} in {spec.out / RUNS}; "
@@ -184,9 +188,10 @@ def run_sweep(spec: SweepSpec, *, scheduler=None, workers=None, retry_failed=Fal
         report.plot_pareto(ordered, spec.pareto, spec.varied, png,
                            reference=reference if spec.pareto in cross else None)
     ran = sum(1 for r in ordered if not r.get("skipped"))
-    return {"results": ordered, "ran": ran, "skipped": len(ordered) - ran,
-            "failed": sum(1 for r in ordered if r.get("status") != "done"), "csv": csv_path, "png": png,
-            "notes": notes}
+    pending = sum(1 for r in ordered if r.get("status") == "pending")
+    return {"results": ordered, "ran": ran, "skipped": len(ordered) - ran - pending, "pending": pending,
+            "failed": sum(1 for r in ordered if r.get("status") not in ("done", "pending")), "csv": csv_path,
+            "png": png, "notes": notes}
 
 
 def _run_tasks(todo, results, total, scheduler, workers, threads, progress, log):

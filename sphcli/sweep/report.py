@@ -129,7 +129,8 @@ def summary_lines(res: dict, metrics) -> list[str]:
             line += f" {'' if v is None else f'{v:.4g}':>{w}}"
         lines.append(line)
     lines.append(f"{res['ran']} run now, {res['skipped']} finished before, {res['failed']} failed"
-                 + (" (reasons in runs/<run_id>/FAILED.json and sweep.csv)" if res["failed"] else ""))
+                 + (" (reasons in runs/<run_id>/FAILED.json and sweep.csv)" if res["failed"] else "")
+                 + (f", {res['pending']} not finished (--report: not run)" if res.get("pending") else ""))
     lines += res.get("notes", [])[:1]
     lines.append(f"wrote {res['csv']}" + (f" and {res['png']}" if res["png"] else " (no metric: no Pareto plot)"))
     return lines
