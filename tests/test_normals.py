@@ -142,3 +142,24 @@ def test_validation_reports_and_writes_vtk(tmp_path):
     m = meshio.read(out)                      # sphcli.io.vtk's particle file: binary unstructured grid of vertices
     assert m.points.shape == (nbad, 3) and set(m.point_data) == {"normal", "bdist", "reason"}
     assert np.array_equal(m.point_data["reason"].ravel(), code[code != 0])
+
+
+def test_fluid_side_check_skips_the_dry_face_of_a_body_thinner_than_the_kernel():
+    """A vertical plate 5 dp thick (x = 0..4 dp), water on its +x side from x = 5 dp, 2h = 6 dp reaching through it.
+    The dry face (x = 0) has the geometric normal -x, away from the water it "sees" through the plate: with
+    depth = h it is behind the front layers and not checked; the wet face with its normal inverted is still caught."""
+    dp = 1.0
+    zs = np.arange(10.0)
+    pb = np.array([(x * dp, 0.0, z) for x in range(5) for z in zs])
+    pf = np.array([(x * dp, 0.0, z) for x in range(5, 12) for z in zs])
+    n = np.zeros_like(pb)
+    n[:, 0] = np.where(pb[:, 0] < 0.5 * dp, -1.0, 1.0)      # the dry face -x, the others towards the water
+    bd = np.full(len(pb), 0.5 * dp)
+    h = 3.0 * dp
+    dry = np.flatnonzero(pb[:, 0] == 0.0)
+    assert np.array_equal(np.flatnonzero(check_normals(pb, n, bd, pf, radius=2 * h) == 3), dry)   # no depth
+    assert not check_normals(pb, n, bd, pf, radius=2 * h, depth=h).any()
+    wrong = n.copy()
+    wrong[pb[:, 0] == 4 * dp, 0] = -1.0                                          # the wet face inverted
+    code = check_normals(pb, wrong, bd, pf, radius=2 * h, depth=h)
+    assert np.array_equal(np.flatnonzero(code == 3), np.flatnonzero(pb[:, 0] == 4 * dp))

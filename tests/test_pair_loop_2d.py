@@ -1,9 +1,12 @@
-"""The vectorised 2D fluid loop (solver/backends/cpu/pair_loop_2d.py) against the one-pass loop it replaces.
+"""The vectorised 2D fluid loops (solver/backends/cpu/pair_loop_2d.py: "two_phase", each pair from both sides, and
+"symmetric", each fluid pair once, the one runs use) against the one-pass loop of every other scene.
 
-Both loops take the same mid-run state of the 2D dam break (DualSPHysics's layout, dp 0.04, Fourtakas DDT,
+The loops take the same mid-run state of the 2D dam break (DualSPHysics's layout, dp 0.04, Fourtakas DDT,
 artificial viscosity, Wendland: the scene the CI already compiles) and must give the same accelerations, continuity
 terms and viscous dt terms to rounding: the three-phase loop only reorders the pair sums (reassociation), so 1e-12 of
-the largest value is a wide bound (measured 2e-15 at dp 0.01). coefh 2.5 puts ~150 neighbours within 2h, more than
+the largest value is a wide bound (measured 2e-15 at dp 0.01). The symmetric loop also turns each pair's j side
+into -a_i (equal fluid masses), (u.gradW)/rho_i and the DDT with i and j swapped, and runs bands of cell rows in two
+colours: a sign, a missed pair or a band written by two threads at once shows far above that bound. coefh 2.5 puts ~150 neighbours within 2h, more than
 the loop's 64-row buffer, so the flush in the middle of the scan is exercised too. A wrong term, a lost pair or a
 padding row that contributes shows as a difference of order 1e-3 or more.
 """
@@ -23,7 +26,7 @@ def _no_gauges(root):
 
 
 @pytest.mark.parametrize("coefh", [1.0, 2.5])
-def test_two_phase_loop_equals_the_one_pass_loop(tmp_path, coefh):
+def test_2d_loops_equal_the_one_pass_loop(tmp_path, coefh):
     out = prepare("dambreak2d", tmp_path, "case", dp=0.04, constants={"coefh": coefh},
                   parameters={"TimeMax": 1.0, "TimeOut": 1.0, "DensityDT": 2}, xml_edit=_no_gauges)
     sim = Run(out, threads=1, progress=False, log=lambda *a: None, overwrite=True).sim
@@ -31,11 +34,11 @@ def test_two_phase_loop_equals_the_one_pass_loop(tmp_path, coefh):
         sim.step()
     ch = sim.cfg.choices
     assert pair_loop_2d.applies(ch)
-    assert sim.backend.fluid_forces is build_interaction(ch)[0]        # the run uses the two-phase loop
-    one_pass = build_interaction(ch, two_phase=False)[0]
+    assert sim.backend.fluid_forces is build_interaction(ch, "symmetric")[0]     # what the run uses
+    one_pass = build_interaction(ch, "one_pass")[0]
     assert one_pass is not sim.backend.fluid_forces
     outs = []
-    for fn in (one_pass, sim.backend.fluid_forces):
+    for fn in (one_pass, build_interaction(ch, "two_phase")[0], sim.backend.fluid_forces):
         sim.ace[:] = np.nan
         sim.ar[:] = np.nan
         sim.viscdt[:] = np.nan
@@ -43,11 +46,26 @@ def test_two_phase_loop_equals_the_one_pass_loop(tmp_path, coefh):
            sim.ace, sim.ar, sim.viscdt, *sim._pair_arrays)
         fl = slice(sim.nbound, sim.n)
         outs.append((sim.ace[fl].copy(), sim.ar[fl].copy(), sim.viscdt[fl].copy()))
-    for name, a, b in zip(("ace", "ar", "viscdt"), outs[0], outs[1]):
-        assert np.all(np.isfinite(b)), name
-        scale = np.abs(a).max()
-        assert scale > 0, name
-        assert np.abs(a - b).max() <= 1e-12 * scale, (name, np.abs(a - b).max() / scale)
+    # two threads: the bands of each colour are shared out, and each band is one thread's, in a fixed order, so
+    # the sums are the same bit for bit whatever the thread count
+    import numba
+    if numba.config.NUMBA_NUM_THREADS >= 2:
+        numba.set_num_threads(2)
+        try:
+            fn = sim.backend.fluid_forces
+            sim.ace[:] = np.nan
+            fn(sim.pos, sim.vel, sim.rho, sim.press, sim.cell, sim.nbound, sim.n, sim.fcs, sim.bcs, sim.g, sim.C,
+               sim.ace, sim.ar, sim.viscdt, *sim._pair_arrays)
+            assert np.array_equal(sim.ace[fl], outs[-1][0]) and np.array_equal(sim.ar[fl], outs[-1][1])
+            assert np.array_equal(sim.viscdt[fl], outs[-1][2])
+        finally:
+            numba.set_num_threads(1)
+    for other in outs[1:]:
+        for name, a, b in zip(("ace", "ar", "viscdt"), outs[0], other):
+            assert np.all(np.isfinite(b)), name
+            scale = np.abs(a).max()
+            assert scale > 0, name
+            assert np.abs(a - b).max() <= 1e-12 * scale, (name, np.abs(a - b).max() / scale)
 
 
 def test_which_scenes_take_the_two_phase_loop():

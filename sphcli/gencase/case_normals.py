@@ -378,7 +378,9 @@ def _propagate_from_placed(pb, pf, normal, bdist, ib, left, dp, how, passes=10):
 
 
 def validate(pos, normal, bdist, is_bound, idp, h, vtk_path) -> None:
-    """UserError (and a VTK of the offenders at ``vtk_path``) unless every boundary normal is usable."""
+    """UserError (and a VTK of the offenders at ``vtk_path``) unless every boundary normal is usable. The fluid-side
+    check covers the particles within h of the wall's surface as the water within 2h sees it (see
+    :func:`sphcli.gencase.normals.check_normals`)."""
     ib = np.flatnonzero(is_bound)
     N.validate_normals(pos[ib], normal[ib], bdist[ib], pos[~is_bound], vtk_path=vtk_path, radius=2.0 * h,
-                       idp=idp[ib])
+                       idp=idp[ib], depth=h)

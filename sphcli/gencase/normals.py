@@ -279,11 +279,16 @@ def particle_normals(pos_bound, pos_fluid, dp, *, radius: float | None = None):
 REASONS = {1: "not finite", 2: "not unit length", 3: "points away from the fluid", 4: "bdist not positive"}
 
 
-def check_normals(pos_bound, normal, bdist, pos_fluid, *, radius: float | None = None, tol_unit: float = 1e-6):
+def check_normals(pos_bound, normal, bdist, pos_fluid, *, radius: float | None = None, tol_unit: float = 1e-6,
+                  depth: float | None = None):
     """Reason code per boundary particle (0 = fine; see REASONS; the first failing check is reported).
 
     The fluid-side check: dot(normal, direction to the nearest fluid particle) > 0, for particles that have a fluid
-    particle within ``radius`` (default: all)."""
+    particle within ``radius`` (default: all) and, with ``depth``, lie within ``depth`` of the wall's surface as
+    that fluid particle sees it (|q - p| <= the distance from q to its nearest boundary particle + depth). A
+    particle deeper than that is behind the wall's front layers: on the dry face of a body thinner than the kernel
+    support (the CIEM wedge at coefh 1.8, dp 0.14, 0.56 m thick against 2h = 0.71 m) its normal rightly points
+    away from the water seen through the body, as DualSPHysics's would."""
     from scipy.spatial import cKDTree
     pb = np.asarray(pos_bound, float)
     nrm = np.asarray(normal, float)
@@ -300,15 +305,21 @@ def check_normals(pos_bound, normal, bdist, pos_fluid, *, radius: float | None =
         dirv = np.zeros_like(pb)
         dirv[has] = pf[j[has]] - pb[has]
         dot = np.einsum("ij,ij->i", dirv, np.where(fin[:, None], nrm, 0.0))
+        if depth is not None and has.any():
+            dq, _ = cKDTree(pb).query(pf[j[has]])             # from that fluid particle to the nearest wall
+            front = np.zeros(len(pb), bool)
+            front[has] = d[has] <= dq + depth
+            has &= front
         code[(code == 0) & has & (dot <= 0)] = 3
     code[(code == 0) & (bd <= 0)] = 4
     return code
 
 
-def validate_normals(pos_bound, normal, bdist, pos_fluid, *, vtk_path=None, radius=None, idp=None) -> None:
+def validate_normals(pos_bound, normal, bdist, pos_fluid, *, vtk_path=None, radius=None, idp=None,
+                     depth=None) -> None:
     """Raise :class:`UserError` naming the count (and the VTK file with the offenders, if ``vtk_path``) unless every
     normal is finite, unit, points to the fluid side and has bdist > 0."""
-    code = check_normals(pos_bound, normal, bdist, pos_fluid, radius=radius)
+    code = check_normals(pos_bound, normal, bdist, pos_fluid, radius=radius, depth=depth)
     bad = np.flatnonzero(code)
     if len(bad) == 0:
         return

@@ -30,11 +30,26 @@ from .neighbours import cell_coords, cell_row_range, neighbour_window, pick_wind
 from .jitcache import stable_cache
 
 
+LOOPS = ("auto", "one_pass", "two_phase", "symmetric")
+
+
+def build_interaction(choices: Choices, loop: str = "auto"):
+    """(fluid_forces, bound_forces) for ``choices``. ``loop``: "auto" gives 2D scenes without periodicity, SPS or
+    shifting the vectorised loop of :mod:`.pair_loop_2d` that evaluates each fluid pair once ("symmetric"), and
+    every other scene this module's one-pass loop ("one_pass"); "two_phase" is pair_loop_2d's loop that evaluates
+    each pair from both sides (kept to measure the symmetric one against). The tests compare them all."""
+    if loop not in LOOPS:
+        raise ValueError(f"loop {loop!r}: one of {', '.join(LOOPS)}")
+    if loop == "auto":
+        loop = "symmetric" if pair_loop_2d.applies(choices) else "one_pass"
+    if loop != "one_pass" and not pair_loop_2d.applies(choices):
+        raise ValueError(f"loop {loop!r} is for 2D scenes without periodicity, SPS or shifting")
+    return _build(choices, loop)
+
+
 @functools.lru_cache(maxsize=None)
-def build_interaction(choices: Choices, two_phase: bool = True):
-    """(fluid_forces, bound_forces) for ``choices``. 2D scenes without periodicity, SPS or shifting get the
-    vectorised three-phase fluid loop of :mod:`.pair_loop_2d` (``two_phase=False``: this module's one-pass loop,
-    which every other scene uses; the tests compare the two)."""
+def _build(choices: Choices, loop: str):
+    """build_interaction's compiled pair (cached per choice set and loop)."""
     _, kernel_f = kernel_functions(choices.kernel)
     visc = viscosity_function("artificial" if choices.visco == "artificial" else "laminar")
     ddt = ddt_function(choices.ddt)
@@ -234,7 +249,10 @@ def build_interaction(choices: Choices, two_phase: bool = True):
             ar[i] = ari * rho[i]
             viscdt[i] = vdt
 
-    if two_phase and pair_loop_2d.applies(choices):
+    if loop == "symmetric":
+        return (pair_loop_2d.build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt, ddt_needs_no_boundary, reach),
+                stable_cache(bound_forces))
+    if loop == "two_phase":
         return (pair_loop_2d.build_fluid_forces_2d(kernel_f, visc, ddt, use_ddt, ddt_needs_no_boundary, reach),
                 stable_cache(bound_forces))
     return stable_cache(fluid_forces), stable_cache(bound_forces)

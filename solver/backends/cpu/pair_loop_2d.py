@@ -173,3 +173,288 @@ def build_fluid_forces_2d(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_bound
                 viscdt[i] = vdt
 
     return stable_cache(fluid_forces)
+
+
+def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_boundary: bool, reach: int):
+    """The same ``fluid_forces``, each fluid-fluid pair evaluated once (Newton's third law), in three passes:
+
+    A. per fluid particle (in parallel): the boundary neighbours, as :func:`build_fluid_forces_2d` does; this also
+       starts every particle's sums;
+    B. the fluid-fluid pairs over a forward half of the cell window (own cell: j > i, then the cells to its right
+       in its row; the ``reach`` rows above: the whole x window), so each pair is found once, from its lower
+       particle. The pair's terms go to i (sums in registers) and to j (buffers, then a scalar scatter): momentum
+       -a (equal fluid masses: the pressure and both viscosity terms are antisymmetric), continuity with 1/rho_i,
+       density diffusion by the same function with i and j swapped, the viscous dt term to both. The particles are
+       cell-sorted with x fastest, so a band of ``reach`` cell rows is one index range and writes only to itself and
+       the ``reach`` rows above it: the even bands run in parallel, then the odd ones, and no two threads write the
+       same particle (no atomics, no per-thread copies);
+    C. per fluid particle: continuity times rho_i plus density diffusion (dropped, as in the one-pass loop, for a
+       particle with a boundary neighbour when the DDT kind asks it).
+
+    The density diffusion sums live in ace[:, 1] during the passes (the y acceleration, 0 in 2D) and are cleared in C.
+    """
+
+    @nb.njit(inline="always", error_model="numpy")
+    def gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho, bp):
+        for k in range(m):
+            j = bj[k]
+            dx = xi - pos[j, 0]
+            dz = zi - pos[j, 2]
+            bdx[k] = dx
+            bdz[k] = dz
+            br2[k] = dx * dx + dz * dz
+            bux[k] = ui - vel[j, 0]
+            buz[k] = wi - vel[j, 2]
+            brho[k] = rho[j]
+            bp[k] = press[j]
+
+    @nb.njit(inline="always", error_model="numpy")
+    def bound_terms(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, rhoi, irhoi, pi, C):
+        """Sums over boundary neighbours 0..m-1: (ace x, ace z, continuity / rho_i, max viscous dt term)."""
+        ax = 0.0
+        az = 0.0
+        ar = 0.0
+        mj = C.massb
+        for k in range(m):
+            dx = bdx[k]
+            dz = bdz[k]
+            r2 = br2[k]
+            f = kernel_f(r2, C.h, C.kg)
+            fx = f * dx
+            fz = f * dz
+            rhoj = brho[k]
+            irhoj = 1.0 / rhoj
+            ux = bux[k]
+            uz = buz[k]
+            prs = mj * (pi + bp[k]) * (irhoi * irhoj)
+            vx, vy, vz = visc(dx, 0.0, dz, ux, 0.0, uz, r2, fx, 0.0, fz, rhoi, rhoj, mj, C.visco_bound, C)
+            ax += vx - prs * fx
+            az += vz - prs * fz
+            ar += mj * (ux * fx + uz * fz) * irhoj
+            bvd[k] = -min(ux * dx + uz * dz, 0.0) / (r2 + C.eta2)
+        vd = 0.0
+        for k in range(m):
+            vd = max(vd, bvd[k])
+        return ax, az, ar, vd
+
+    @nb.njit(inline="always", error_model="numpy")
+    def pair_terms(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, jax, jaz, jar, jdd, rhoi, irhoi, pi, C):
+        """Fluid-fluid pairs 0..m-1: i's sums (ace x, ace z, continuity / rho_i, DDT, max dt term) returned, j's
+        contributions written to jax, jaz, jar, jdd (and bvd, shared)."""
+        ax = 0.0
+        az = 0.0
+        ar = 0.0
+        dd = 0.0
+        mj = C.massf
+        for k in range(m):
+            dx = bdx[k]
+            dz = bdz[k]
+            r2 = br2[k]
+            f = kernel_f(r2, C.h, C.kg)
+            fx = f * dx
+            fz = f * dz
+            rhoj = brho[k]
+            irhoj = 1.0 / rhoj
+            ux = bux[k]
+            uz = buz[k]
+            prs = mj * (pi + bp[k]) * (irhoi * irhoj)
+            vx, vy, vz = visc(dx, 0.0, dz, ux, 0.0, uz, r2, fx, 0.0, fz, rhoi, rhoj, mj, C.visco, C)
+            a_x = vx - prs * fx
+            a_z = vz - prs * fz
+            ax += a_x
+            az += a_z
+            jax[k] = -a_x
+            jaz[k] = -a_z
+            uf = mj * (ux * fx + uz * fz)
+            ar += uf * irhoj
+            jar[k] = uf * irhoi
+            bvd[k] = -min(ux * dx + uz * dz, 0.0) / (r2 + C.eta2)
+            if use_ddt:
+                dd += ddt(dx, 0.0, dz, r2, f, rhoi, rhoj, mj * irhoj, C)
+                jdd[k] = ddt(-dx, 0.0, -dz, r2, f, rhoj, rhoi, mj * irhoi, C)
+        vd = 0.0
+        for k in range(m):
+            vd = max(vd, bvd[k])
+        return ax, az, ar, dd, vd
+
+    @nb.njit(inline="always", error_model="numpy")
+    def scatter(m, bj, jax, jaz, jar, jdd, bvd, ace, ar, viscdt):
+        for k in range(m):
+            j = bj[k]
+            ace[j, 0] += jax[k]
+            ace[j, 2] += jaz[k]
+            ar[j] += jar[k]
+            if use_ddt:
+                ace[j, 1] += jdd[k]
+            viscdt[j] = max(viscdt[j], bvd[k])
+
+    @nb.njit(inline="always", error_model="numpy")
+    def pad(m, bdx, bdz, br2, bux, buz, brho, bp, rhoi):
+        """Null pairs from m up to a multiple of 8 (every term of theirs is exactly 0); returns that count."""
+        mp = min((m + 7) & ~7, BUF)
+        for k in range(m, mp):
+            bdx[k] = 0.0
+            bdz[k] = 0.0
+            br2[k] = 0.0
+            bux[k] = 0.0
+            buz[k] = 0.0
+            brho[k] = rhoi
+            bp[k] = 0.0
+        return mp
+
+    @nb.njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
+    def fluid_forces(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, gradvel, tau,
+                     shiftgrad, shiftdet, bound_obj):
+        nf = n - nbound
+        if nf <= 0:
+            return
+        ncx = g[4]
+        ncz = g[6]
+        near_bound = np.zeros(nf, np.uint8)
+        # ---- A: boundary neighbours; starts every fluid particle's sums
+        nchunk = min(NCHUNK, nf)
+        for c in nb.prange(nchunk):
+            bj = np.zeros(BUF, np.uint64)
+            bdx = np.zeros(BUF)
+            bdz = np.zeros(BUF)
+            br2 = np.zeros(BUF)
+            bux = np.zeros(BUF)
+            buz = np.zeros(BUF)
+            brho = np.ones(BUF)
+            bp = np.zeros(BUF)
+            bvd = np.zeros(BUF)
+            for i in range(nbound + c * nf // nchunk, nbound + (c + 1) * nf // nchunk):
+                xi = pos[i, 0]
+                zi = pos[i, 2]
+                ui = vel[i, 0]
+                wi = vel[i, 2]
+                rhoi = rho[i]
+                irhoi = 1.0 / rhoi
+                pi = press[i]
+                ix, iy, iz = cell_coords(cell[i], g)
+                x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
+                axi = 0.0
+                azi = 0.0
+                ari = 0.0
+                vdt = 0.0
+                seen = 0
+                m = 0
+                for cz in range(z_lo, z_hi + 1):
+                    j0, j1 = cell_row_range(bcs, cz, 0, x_lo, x_hi, g)
+                    for jj in range(j0, j1):
+                        j = nb.uint64(jj)
+                        dx = xi - pos[j, 0]
+                        dz = zi - pos[j, 2]
+                        bj[m] = j
+                        m += 1 if dx * dx + dz * dz < C.four_h2 else 0
+                        if m == BUF:
+                            gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho, bp)
+                            a, b, r, v = bound_terms(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, rhoi, irhoi, pi, C)
+                            axi += a
+                            azi += b
+                            ari += r
+                            vdt = max(vdt, v)
+                            seen += m
+                            m = 0
+                seen += m
+                if m > 0:
+                    gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho, bp)
+                    mp = pad(m, bdx, bdz, br2, bux, buz, brho, bp, rhoi)
+                    a, b, r, v = bound_terms(mp, bdx, bdz, br2, bux, buz, brho, bp, bvd, rhoi, irhoi, pi, C)
+                    axi += a
+                    azi += b
+                    ari += r
+                    vdt = max(vdt, v)
+                ace[i, 0] = axi
+                ace[i, 1] = 0.0
+                ace[i, 2] = azi
+                ar[i] = ari
+                viscdt[i] = vdt
+                near_bound[i - nbound] = 1 if seen > 0 else 0
+        # ---- B: fluid-fluid pairs once each, bands of `reach` cell rows, even bands then odd bands
+        nbands = (ncz + reach - 1) // reach
+        for parity in range(2):
+            for kb in nb.prange((nbands - parity + 1) // 2):
+                k = 2 * kb + parity
+                i0 = fcs[k * reach * ncx]
+                i1 = fcs[min((k + 1) * reach, ncz) * ncx]
+                if i1 <= i0:
+                    continue
+                bj = np.zeros(BUF, np.uint64)
+                bdx = np.zeros(BUF)
+                bdz = np.zeros(BUF)
+                br2 = np.zeros(BUF)
+                bux = np.zeros(BUF)
+                buz = np.zeros(BUF)
+                brho = np.ones(BUF)
+                bp = np.zeros(BUF)
+                bvd = np.zeros(BUF)
+                jax = np.zeros(BUF)
+                jaz = np.zeros(BUF)
+                jar = np.zeros(BUF)
+                jdd = np.zeros(BUF)
+                for i in range(i0, i1):
+                    xi = pos[i, 0]
+                    zi = pos[i, 2]
+                    ui = vel[i, 0]
+                    wi = vel[i, 2]
+                    rhoi = rho[i]
+                    irhoi = 1.0 / rhoi
+                    pi = press[i]
+                    ix, iy, iz = cell_coords(cell[i], g)
+                    x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
+                    axi = 0.0
+                    azi = 0.0
+                    ari = 0.0
+                    ddi = 0.0
+                    vdt = 0.0
+                    m = 0
+                    for cz in range(iz, z_hi + 1):
+                        if cz == iz:        # own row: the particles after i, to the end of cell x_hi
+                            j0 = i + 1
+                            j1 = fcs[cz * ncx + x_hi + 1]
+                        else:
+                            j0, j1 = cell_row_range(fcs, cz, 0, x_lo, x_hi, g)
+                        for jj in range(j0, j1):
+                            j = nb.uint64(jj)
+                            dx = xi - pos[j, 0]
+                            dz = zi - pos[j, 2]
+                            bj[m] = j
+                            m += 1 if dx * dx + dz * dz < C.four_h2 else 0
+                            if m == BUF:
+                                gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho,
+                                       bp)
+                                a, b, r, d, v = pair_terms(m, bdx, bdz, br2, bux, buz, brho, bp, bvd, jax, jaz, jar,
+                                                           jdd, rhoi, irhoi, pi, C)
+                                scatter(m, bj, jax, jaz, jar, jdd, bvd, ace, ar, viscdt)
+                                axi += a
+                                azi += b
+                                ari += r
+                                ddi += d
+                                vdt = max(vdt, v)
+                                m = 0
+                    if m > 0:
+                        gather(m, bj, pos, vel, rho, press, xi, zi, ui, wi, bdx, bdz, br2, bux, buz, brho, bp)
+                        mp = pad(m, bdx, bdz, br2, bux, buz, brho, bp, rhoi)
+                        a, b, r, d, v = pair_terms(mp, bdx, bdz, br2, bux, buz, brho, bp, bvd, jax, jaz, jar, jdd,
+                                                   rhoi, irhoi, pi, C)
+                        scatter(m, bj, jax, jaz, jar, jdd, bvd, ace, ar, viscdt)
+                        axi += a
+                        azi += b
+                        ari += r
+                        ddi += d
+                        vdt = max(vdt, v)
+                    ace[i, 0] += axi
+                    ace[i, 1] += ddi
+                    ace[i, 2] += azi
+                    ar[i] += ari
+                    viscdt[i] = max(viscdt[i], vdt)
+        # ---- C: continuity times rho_i, plus density diffusion
+        for i in nb.prange(nbound, n):
+            dd = ace[i, 1]
+            if ddt_needs_no_boundary and near_bound[i - nbound] == 1:
+                dd = 0.0
+            ar[i] = ar[i] * rho[i] + (dd if use_ddt else 0.0)
+            ace[i, 1] = 0.0
+
+    return stable_cache(fluid_forces)
