@@ -185,9 +185,10 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
        particle. The pair's terms go to i (sums in registers) and to j (buffers, then a scalar scatter): momentum
        -a (equal fluid masses: the pressure and both viscosity terms are antisymmetric), continuity with 1/rho_i,
        density diffusion by the same function with i and j swapped, the viscous dt term to both. The particles are
-       cell-sorted with x fastest, so a band of ``reach`` cell rows is one index range and writes only to itself and
-       the ``reach`` rows above it: the even bands run in parallel, then the odd ones, and no two threads write the
-       same particle (no atomics, no per-thread copies);
+       cell-sorted with x fastest, so a band of whole cell rows is one index range and writes only to itself and
+       the ``reach`` rows above it. Bands are at least ``reach`` rows thick, 2 per thread (of NUMBA_NUM_THREADS) with
+       equal particle counts: the even bands run in parallel, then the odd ones, and no two threads write the same
+       particle (no atomics, no per-thread copies); the results do not depend on the run's thread count;
     C. per fluid particle: continuity times rho_i plus density diffusion (dropped, as in the one-pass loop, for a
        particle with a boundary neighbour when the DDT kind asks it).
 
@@ -302,6 +303,33 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
             bp[k] = 0.0
         return mp
 
+    # 2 bands per thread the machine allows (numba's NUMBA_NUM_THREADS, not the run's thread count: the bands, and so
+    # the order of the sums, are then the same whatever --threads says, and the results bit for bit)
+    nbands_wanted = 2 * max(1, int(nb.config.NUMBA_NUM_THREADS))
+
+    @nb.njit(inline="always")
+    def band_edges(fcs, ncx, ncz, reach, want):
+        """Row edges of about ``want`` bands holding equal numbers of fluid particles, each at least ``reach`` cell
+        rows thick (so that a band's writes, which reach ``reach`` rows above it, stop short of the next band of
+        its colour). With 2 bands per thread, each thread gets one band of each colour, of about equal work."""
+        total = fcs[ncz * ncx] - fcs[0]
+        edges = np.empty(want + 1, np.int64)
+        edges[0] = 0
+        nb_ = 0
+        r = 0
+        for t in range(want - 1):
+            goal = fcs[0] + (t + 1) * total // want
+            r = max(r, edges[nb_] + reach)
+            while r < ncz and fcs[r * ncx] < goal:
+                r += 1
+            if r > ncz - reach:          # the rest is too thin for a band of its own
+                break
+            nb_ += 1
+            edges[nb_] = r
+        nb_ += 1
+        edges[nb_] = ncz
+        return edges[:nb_ + 1]
+
     @nb.njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
     def fluid_forces(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, gradvel, tau,
                      shiftgrad, shiftdet, bound_obj):
@@ -371,13 +399,14 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
                 ar[i] = ari
                 viscdt[i] = vdt
                 near_bound[i - nbound] = 1 if seen > 0 else 0
-        # ---- B: fluid-fluid pairs once each, bands of `reach` cell rows, even bands then odd bands
-        nbands = (ncz + reach - 1) // reach
+        # ---- B: fluid-fluid pairs once each, in bands of whole cell rows, even bands then odd bands
+        edges = band_edges(fcs, ncx, ncz, reach, nbands_wanted)
+        nbands = len(edges) - 1
         for parity in range(2):
             for kb in nb.prange((nbands - parity + 1) // 2):
                 k = 2 * kb + parity
-                i0 = fcs[k * reach * ncx]
-                i1 = fcs[min((k + 1) * reach, ncz) * ncx]
+                i0 = fcs[edges[k] * ncx]
+                i1 = fcs[edges[k + 1] * ncx]
                 if i1 <= i0:
                     continue
                 bj = np.zeros(BUF, np.uint64)
