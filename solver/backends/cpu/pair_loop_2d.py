@@ -1,4 +1,9 @@
-"""The fluid pair loop of 2D scenes in three phases, so that the pair arithmetic runs in SIMD lanes.
+"""The fluid pair loops of 2D scenes in three phases, so that the pair arithmetic runs in SIMD lanes.
+
+Two builders: :func:`build_fluid_forces_2d_sym` (what runs use: each fluid-fluid pair once, Newton's third law, see
+its docstring; 1.51x this module's other loop at dp 0.01 on 2 threads) and :func:`build_fluid_forces_2d` (each pair
+from both sides, described below; kept as the measured step between the one-pass loop and the symmetric one, and
+for ``bench_pair_loop.py``/the tests to compare against).
 
 Same equations, inputs and outputs as ``fluid_forces`` in :mod:`.interaction` (momentum with pressure and viscosity,
 continuity, density diffusion, the viscous time-step term), for the scenes it is built for: 2D, not periodic,
