@@ -36,8 +36,12 @@ Boundary velocity, DualSPHysics's ``SlipMode``:
 
 * 1 (``Choices.slip == "dbc"``): the prescribed one (0 for fixed walls, the motion's for moving ones); the fluid sees
   boundary particles in the pair loop exactly as with DBC.
-* 2 (``"noslip"``, English et al. 2022, Sect. 2.3): the same walk over the ghost's fluid neighbours also gives the
-  Shepard velocity ``v_g = sum V_j W v_j / sum V_j W``, and the boundary particle takes ``v_b = 2 v_wall - v_g``,
+* 2 (``"noslip"``, English et al. 2022): the ghost's velocity v_g from the same first-order system as its density
+  (three more right-hand sides: sum V_j W v_j and sum V_j grad W v_j; exact for a linear velocity field even where
+  the wall cuts the ghost's support, which a Shepard value ``sum V W v / sum V W`` is not: in a Poiseuille channel
+  at H/dp 20 Shepard made the wall too sticky, -2.8 % of u_max, the first-order value +2.6 %, most of it the
+  laminar operator's own deficit), Shepard where the density falls back to Shepard; the boundary particle takes
+  ``v_b = 2 v_wall - v_g``,
   the velocity mirrored through the interface, so that the velocity interpolated across it is v_wall there. The
   pair loop's viscous (and continuity) terms then see a wall that sticks at the interface, half a dp beyond the
   boundary particles, instead of a layer of particles at rest. v_wall is the motion's velocity for moving

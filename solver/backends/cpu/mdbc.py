@@ -5,7 +5,8 @@
 is only built for scenes with ``boundary == "mdbc"``. The ghost node's neighbours are walked with the shared
 :func:`.neighbours.neighbour_window` / :func:`.neighbours.cell_row_range`, and across periodic sides with the wrapped
 windows of :func:`.neighbours.wrap_windows` (a ghost node beyond a periodic side is first brought back into the
-period). With ``slip == "noslip"`` the same walk also sums the Shepard velocity at the ghost node.
+period). With ``slip == "noslip"`` the same system gets three more right-hand sides, the velocity components:
+the ghost's first-order velocity (Shepard where the density falls back to Shepard).
 """
 from __future__ import annotations
 
