@@ -76,3 +76,30 @@ def test_which_scenes_take_the_two_phase_loop():
     assert not pair_loop_2d.applies(Choices(dim=2, periodic=(True, False, False)))
     assert not pair_loop_2d.applies(Choices(dim=2, visco="laminar_sps"))
     assert not pair_loop_2d.applies(Choices(dim=2, shifting="full"))
+
+
+@pytest.mark.parametrize("reach", [1, 2])
+def test_bands_are_thick_enough_for_their_colour_to_run_in_parallel(reach):
+    """The symmetric loop's bands (pair_loop_2d.band_edges): a band writes to its own rows and the `reach` rows
+    above it, so two bands of one colour (k and k + 2) never write the same particle iff every band is at least
+    `reach` rows thick. Checked over random fills of the cell rows (empty rows, a dense bottom, tiny grids), with
+    the bands' particle counts near equal where the rows allow it."""
+    rng = np.random.default_rng(7)
+    for trial in range(300):
+        ncx = int(rng.integers(1, 6))
+        ncz = int(rng.integers(1, 40))
+        per_cell = rng.integers(0, 30, size=ncz * ncx) * (rng.random(ncz * ncx) < 0.7)
+        fcs = np.concatenate([[5], 5 + np.cumsum(per_cell)]).astype(np.int32)      # a block starting at index 5
+        want = int(rng.integers(1, 9))
+        edges = pair_loop_2d.band_edges(fcs, ncx, ncz, reach, want)
+        assert edges[0] == 0 and edges[-1] == ncz and np.all(np.diff(edges) > 0)
+        assert len(edges) - 1 <= want
+        if len(edges) > 2:
+            assert np.all(np.diff(edges) >= reach), (edges, ncz, reach)
+        rows = fcs[::ncx][: ncz + 1]
+        counts = np.diff(rows[edges])
+        assert counts.sum() == fcs[-1] - fcs[0]
+    # a uniform fill splits evenly
+    fcs = np.arange(0, 40 * 3 * 10 + 1, 10, dtype=np.int32)                         # 40 rows x 3 cells x 10
+    edges = pair_loop_2d.band_edges(fcs, 3, 40, reach, 4)
+    assert np.array_equal(edges, [0, 10, 20, 30, 40])

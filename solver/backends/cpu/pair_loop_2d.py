@@ -180,6 +180,30 @@ def build_fluid_forces_2d(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_bound
     return stable_cache(fluid_forces)
 
 
+@nb.njit(cache=True, inline="always")
+def band_edges(fcs, ncx, ncz, reach, want):
+    """Row edges of about ``want`` bands holding equal numbers of fluid particles, each at least ``reach`` cell
+    rows thick (so that a band's writes, which reach ``reach`` rows above it, stop short of the next band of
+    its colour). With 2 bands per thread, each thread gets one band of each colour, of about equal work."""
+    total = fcs[ncz * ncx] - fcs[0]
+    edges = np.empty(want + 1, np.int64)
+    edges[0] = 0
+    nb_ = 0
+    r = 0
+    for t in range(want - 1):
+        goal = fcs[0] + (t + 1) * total // want
+        r = max(r, edges[nb_] + reach)
+        while r < ncz and fcs[r * ncx] < goal:
+            r += 1
+        if r > ncz - reach:          # the rest is too thin for a band of its own
+            break
+        nb_ += 1
+        edges[nb_] = r
+    nb_ += 1
+    edges[nb_] = ncz
+    return edges[:nb_ + 1]
+
+
 def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_boundary: bool, reach: int):
     """The same ``fluid_forces``, each fluid-fluid pair evaluated once (Newton's third law), in three passes:
 
@@ -311,29 +335,6 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
     # 2 bands per thread the machine allows (numba's NUMBA_NUM_THREADS, not the run's thread count: the bands, and so
     # the order of the sums, are then the same whatever --threads says, and the results bit for bit)
     nbands_wanted = 2 * max(1, int(nb.config.NUMBA_NUM_THREADS))
-
-    @nb.njit(inline="always")
-    def band_edges(fcs, ncx, ncz, reach, want):
-        """Row edges of about ``want`` bands holding equal numbers of fluid particles, each at least ``reach`` cell
-        rows thick (so that a band's writes, which reach ``reach`` rows above it, stop short of the next band of
-        its colour). With 2 bands per thread, each thread gets one band of each colour, of about equal work."""
-        total = fcs[ncz * ncx] - fcs[0]
-        edges = np.empty(want + 1, np.int64)
-        edges[0] = 0
-        nb_ = 0
-        r = 0
-        for t in range(want - 1):
-            goal = fcs[0] + (t + 1) * total // want
-            r = max(r, edges[nb_] + reach)
-            while r < ncz and fcs[r * ncx] < goal:
-                r += 1
-            if r > ncz - reach:          # the rest is too thin for a band of its own
-                break
-            nb_ += 1
-            edges[nb_] = r
-        nb_ += 1
-        edges[nb_] = ncz
-        return edges[:nb_ + 1]
 
     @nb.njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
     def fluid_forces(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, gradvel, tau,
