@@ -30,6 +30,10 @@ from .jitcache import stable_cache
 
 BUF = 64            # accepted neighbours per flush of the buffers (2D, coefh 1.3: ~40 within 2h)
 NCHUNK = 256        # blocks of consecutive (cell-sorted) fluid particles shared out among the threads
+# bands of the symmetric loop: a fixed number, so that the bands, and so the order of the sums, depend on the
+# particles only: results are bit for bit the same for any thread count (tests/test_threads.py). 8 of each colour
+# keep 2-8 threads busy with equal particle counts; more threads than 8 would idle in that pass.
+BANDS = 16
 # reassoc lets LLVM split the pair sums across lanes; nnan/ninf let it vectorise min/max
 FASTMATH = {"contract", "arcp", "nsz", "reassoc", "nnan", "ninf"}
 
@@ -184,7 +188,7 @@ def build_fluid_forces_2d(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_bound
 def band_edges(fcs, ncx, ncz, reach, want):
     """Row edges of about ``want`` bands holding equal numbers of fluid particles, each at least ``reach`` cell
     rows thick (so that a band's writes, which reach ``reach`` rows above it, stop short of the next band of
-    its colour). With 2 bands per thread, each thread gets one band of each colour, of about equal work."""
+    its colour)."""
     total = fcs[ncz * ncx] - fcs[0]
     edges = np.empty(want + 1, np.int64)
     edges[0] = 0
@@ -215,9 +219,9 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
        -a (equal fluid masses: the pressure and both viscosity terms are antisymmetric), continuity with 1/rho_i,
        density diffusion by the same function with i and j swapped, the viscous dt term to both. The particles are
        cell-sorted with x fastest, so a band of whole cell rows is one index range and writes only to itself and
-       the ``reach`` rows above it. Bands are at least ``reach`` rows thick, 2 per thread (of NUMBA_NUM_THREADS) with
-       equal particle counts: the even bands run in parallel, then the odd ones, and no two threads write the same
-       particle (no atomics, no per-thread copies); the results do not depend on the run's thread count;
+       the ``reach`` rows above it. Bands are at least ``reach`` rows thick, :data:`BANDS` of them with equal
+       particle counts: the even bands run in parallel, then the odd ones, and no two threads write the same
+       particle (no atomics, no per-thread copies); the results do not depend on the thread count;
     C. per fluid particle: continuity times rho_i plus density diffusion (dropped, as in the one-pass loop, for a
        particle with a boundary neighbour when the DDT kind asks it).
 
@@ -332,9 +336,6 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
             bp[k] = 0.0
         return mp
 
-    # 2 bands per thread the machine allows (numba's NUMBA_NUM_THREADS, not the run's thread count: the bands, and so
-    # the order of the sums, are then the same whatever --threads says, and the results bit for bit)
-    nbands_wanted = 2 * max(1, int(nb.config.NUMBA_NUM_THREADS))
 
     @nb.njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
     def fluid_forces(pos, vel, rho, press, cell, nbound, n, fcs, bcs, g, C, ace, ar, viscdt, gradvel, tau,
@@ -406,7 +407,7 @@ def build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt: bool, ddt_needs_no_b
                 viscdt[i] = vdt
                 near_bound[i - nbound] = 1 if seen > 0 else 0
         # ---- B: fluid-fluid pairs once each, in bands of whole cell rows, even bands then odd bands
-        edges = band_edges(fcs, ncx, ncz, reach, nbands_wanted)
+        edges = band_edges(fcs, ncx, ncz, reach, BANDS)
         nbands = len(edges) - 1
         for parity in range(2):
             for kb in nb.prange((nbands - parity + 1) // 2):
