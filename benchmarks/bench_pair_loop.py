@@ -90,11 +90,26 @@ def compare(args, sim, loops, inter):
 
     import numpy as np
 
-    path = Path(args.against) / "solver" / "backends" / "cpu" / "interaction.py"
-    spec = importlib.util.spec_from_file_location("solver.backends.cpu._interaction_against", path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod          # numba's cache finds a function's module by name
-    spec.loader.exec_module(mod)
+    import solver.backends.cpu as pkg
+    cpu = Path(args.against) / "solver" / "backends" / "cpu"
+
+    def load(name, fname):
+        spec = importlib.util.spec_from_file_location(f"solver.backends.cpu._{name}_against", cpu / fname)
+        m = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = m        # numba's cache finds a function's module by name
+        spec.loader.exec_module(m)
+        return m
+
+    # the other tree's pair_loop_2d too (its interaction.py imports it as `from . import pair_loop_2d`): swapped in
+    # while its interaction.py loads, so each tree runs its own loops
+    saved = getattr(pkg, "pair_loop_2d", None)
+    if (cpu / "pair_loop_2d.py").is_file():
+        pkg.pair_loop_2d = load("pair_loop_2d", "pair_loop_2d.py")
+    try:
+        mod = load("interaction", "interaction.py")
+    finally:
+        if saved is not None:
+            pkg.pair_loop_2d = saved
     from numba.core.caching import NullCache
     against = mod.build_interaction(sim.cfg.choices)
     for dispatcher in against:        # compiled here, never cached: a module loaded by path has no stable name

@@ -1,5 +1,5 @@
-"""The vectorised 2D fluid loops (solver/backends/cpu/pair_loop_2d.py: "two_phase", each pair from both sides, and
-"symmetric", each fluid pair once, the one runs use) against the one-pass loop of every other scene.
+"""The vectorised 2D fluid loop (solver/backends/cpu/pair_loop_2d.py: each fluid pair once) against the one-pass
+loop of every other scene.
 
 The loops take the same mid-run state of the 2D dam break (DualSPHysics's layout, dp 0.04, Fourtakas DDT,
 artificial viscosity, Wendland: the scene the CI already compiles) and must give the same accelerations, continuity
@@ -38,7 +38,7 @@ def test_2d_loops_equal_the_one_pass_loop(tmp_path, coefh):
     one_pass = build_interaction(ch, "one_pass")[0]
     assert one_pass is not sim.backend.fluid_forces
     outs = []
-    for fn in (one_pass, build_interaction(ch, "two_phase")[0], sim.backend.fluid_forces):
+    for fn in (one_pass, sim.backend.fluid_forces):
         sim.ace[:] = np.nan
         sim.ar[:] = np.nan
         sim.viscdt[:] = np.nan
@@ -68,7 +68,7 @@ def test_2d_loops_equal_the_one_pass_loop(tmp_path, coefh):
             assert np.abs(a - b).max() <= 1e-12 * scale, (name, np.abs(a - b).max() / scale)
 
 
-def test_which_scenes_take_the_two_phase_loop():
+def test_which_scenes_take_the_vectorised_loop():
     from solver.config import Choices
     assert pair_loop_2d.applies(Choices(dim=2))
     assert pair_loop_2d.applies(Choices(dim=2, kernel="cubic", visco="laminar", ddt="molteni"))

@@ -30,14 +30,13 @@ from .neighbours import cell_coords, cell_row_range, neighbour_window, pick_wind
 from .jitcache import stable_cache
 
 
-LOOPS = ("auto", "one_pass", "two_phase", "symmetric")
+LOOPS = ("auto", "one_pass", "symmetric")
 
 
 def build_interaction(choices: Choices, loop: str = "auto"):
     """(fluid_forces, bound_forces) for ``choices``. ``loop``: "auto" gives 2D scenes without periodicity, SPS or
     shifting the vectorised loop of :mod:`.pair_loop_2d` that evaluates each fluid pair once ("symmetric"), and
-    every other scene this module's one-pass loop ("one_pass"); "two_phase" is pair_loop_2d's loop that evaluates
-    each pair from both sides (kept to measure the symmetric one against). The tests compare them all."""
+    every other scene this module's one-pass loop ("one_pass"), which the tests compare it with."""
     if loop not in LOOPS:
         raise ValueError(f"loop {loop!r}: one of {', '.join(LOOPS)}")
     if loop == "auto":
@@ -251,8 +250,5 @@ def _build(choices: Choices, loop: str):
 
     if loop == "symmetric":
         return (pair_loop_2d.build_fluid_forces_2d_sym(kernel_f, visc, ddt, use_ddt, ddt_needs_no_boundary, reach),
-                stable_cache(bound_forces))
-    if loop == "two_phase":
-        return (pair_loop_2d.build_fluid_forces_2d(kernel_f, visc, ddt, use_ddt, ddt_needs_no_boundary, reach),
                 stable_cache(bound_forces))
     return stable_cache(fluid_forces), stable_cache(bound_forces)
