@@ -70,7 +70,7 @@ def build_mdbc(choices: Choices):
             rmin = math.inf
             rmax = -math.inf        # augmented (matrix | right-hand side); unknowns rho, d/dx, (d/dy), d/dz
             # no-slip: the ghost's velocity, first order (the same system, three more right-hand sides) or Shepard
-            vg = np.zeros(3)
+            vg = np.zeros(3 if noslip else 0)   # zero-length in a scene without no-slip
             x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
             xa1, xb1, xs1, xa2, xb2, xs2, ya1, yb1, ys1, ya2, yb2, ys2 = wrap_windows(ix, iy, reach, g, px, py)
             for cz in range(z_lo, z_hi + 1):
