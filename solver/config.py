@@ -95,6 +95,8 @@ class SolverConfig:
     sps_ci: float = 0.0066        # Yoshizawa constant
     damping: tuple = ()           # solver.features.damping.DampingZone, one per zone (none: no damping feature)
     accinputs: tuple = ()         # solver.features.accinput.AccInput, one per fluid group (none: no feature)
+    floatings: tuple = ()         # solver.features.floating.FloatingBody, one per body (none: no feature)
+    ftpause: float = 0.0          # FtPause: the floating bodies are held until this time
     period: tuple = (0.0, 0.0, 0.0)   # periodic lengths (choices.periodic axes); domain_min + period is the far side
     shift_coef: float = -2.0      # ShiftCoef (Lind et al. 2012's A, negative: down the concentration gradient)
     shift_tfs: float = 0.0        # ShiftTFS: free-surface threshold of div(r) (0: no free-surface detection)

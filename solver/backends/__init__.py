@@ -128,6 +128,15 @@ class Backend:
         in [table[k, 0], table[k, 1]) (:mod:`solver.features.accinput`)."""
         raise NotImplementedError
 
+    def floating_forces(self, pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force):
+        """Floating bodies: the force of the fluid and of the other boundaries on each floating particle (rows
+        with ``fobj >= 0``) (:mod:`solver.features.floating`)."""
+        raise NotImplementedError
+
+    def floating_sums(self, pos, force, fobj, nbound, centre, out):
+        """Floating bodies: per body, the sum of its particles' forces and their torque about ``centre``."""
+        raise NotImplementedError
+
 
 def make_backend(choices: Choices, name: str = "cpu") -> Backend:
     """The backend ``name`` for a scene's choices."""

@@ -13,6 +13,7 @@ FEATURES = (
     "solver.features.damping:Damping",
     "solver.features.accinput:AccInputs",
     "solver.features.shifting:Shifting",
+    "solver.features.floating:FloatingBodies",
 )
 
 

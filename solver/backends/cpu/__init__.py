@@ -4,8 +4,9 @@
 * :mod:`.interaction`  the pair loop: ``fluid_forces`` and DBC's ``bound_forces``, specialised on the Choices
 * :mod:`.integrators`  Verlet and symplectic updates fused with the exclusion checks; Tait pressure; dt maxima
 * :mod:`.mdbc`         the mDBC ghost-node density
-* :mod:`.sps`, :mod:`.motion`, :mod:`.damping`, :mod:`.accinput`  the SPS stress update; the rigid translation of
-  moving boundaries; the damping zones; the external accelerations of fluid groups
+* :mod:`.sps`, :mod:`.motion`, :mod:`.damping`, :mod:`.accinput`, :mod:`.floating`  the SPS stress update; the
+  rigid translation of moving boundaries; the damping zones; the external accelerations of fluid groups; the forces
+  on floating bodies
 """
 from __future__ import annotations
 
@@ -31,6 +32,7 @@ class CpuBackend(Backend):
         self.choices = choices
         self.fluid_forces, self.bound_forces = build_interaction(choices)   # compiled at first call, cached
         self._mdbc = None
+        self._floating = None
         self.nchunk = max(1, nb.get_num_threads())   # chunks of the parallel dt reduction
 
     def empty(self, shape, dtype=np.float64):
@@ -76,6 +78,16 @@ class CpuBackend(Backend):
             from .mdbc import build_mdbc
             self._mdbc = build_mdbc(self.choices)
         self._mdbc(pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code)
+
+    def floating_forces(self, pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force):
+        if self._floating is None:                   # built for scenes with floating bodies only
+            from .floating import build_floating_forces
+            self._floating = build_floating_forces(self.choices)
+        self._floating(pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force)
+
+    def floating_sums(self, pos, force, fobj, nbound, centre, out):
+        from .floating import body_sums
+        body_sums(pos, force, fobj, nbound, centre, out)
 
 
 def set_threads(n: int | None):

@@ -1,0 +1,126 @@
+"""Floating bodies (solver.features.floating, DualSPHysics's <floatings>).
+
+Exact checks first, each of which a wrong sign, mass or integration step fails:
+* a body in air falls as z0 - g t^2/2 (both integrators integrate a constant acceleration exactly) and stays rigid;
+* a body spinning in air (no gravity, no neighbours) turns at its initial angular velocity: after t every particle
+  is at the rotation by w t of its start, to rounding;
+* a fluid block thrown at a body with no gravity: fluid and body exchange momentum exactly (the body's force is the
+  reaction of the pair loop's terms), so the total momentum is conserved to rounding (symplectic, whose fluid and
+  body updates use the same accelerations).
+The physics check (a box floating at Archimedes' draft) runs the whole pipeline in test_floating_case.py.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from solver.config import Choices, SolverConfig
+from solver.features.floating import FloatingBody, rodrigues
+from solver.simulation import Simulation
+
+DP = 0.05
+RHO0 = 1000.0
+
+
+def _cfg(step, bodies, gravity=(0.0, 0.0, -9.81), ftpause=0.0):
+    h = 1.3 * np.sqrt(2) * DP
+    c0 = 20.0
+    b = c0 ** 2 * RHO0 / 7
+    # the damping tests' choice set (Fourtakas DDT): no extra pair-loop compilation in the suite
+    return SolverConfig(choices=Choices(dim=2, step=step, ddt="fourtakas"), dp=DP, h=h, c0=c0, rhop0=RHO0,
+                        gamma=7.0, b=b, gravity=gravity, massfluid=RHO0 * DP ** 2, massbound=RHO0 * DP ** 2,
+                        domain_min=(-2.0, 0.0, -2.0), domain_max=(4.0, 0.0, 4.0), floatings=tuple(bodies),
+                        ftpause=ftpause)
+
+
+def _box(x0, z0, nx, nz):
+    return np.array([(x0 + i * DP, 0.0, z0 + k * DP) for i in range(nx) for k in range(nz)])
+
+
+def _body_of(pts, id_begin, mass, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
+    """The FloatingBody of particles ``pts`` (centre and inertia of the points, each of mass mass/N: GenCase's)."""
+    c = pts.mean(axis=0)
+    r = pts - c
+    m = mass / len(pts)
+    inertia = m * (np.eye(3) * (r * r).sum() - r.T @ r)
+    return FloatingBody(mk=50, id_begin=id_begin, id_end=id_begin + len(pts), mass=mass, centre=tuple(c),
+                        inertia=tuple(inertia.ravel()), velocity=velocity, omega=omega)
+
+
+def _scene(step, body_pts, fluid_pts, mass, gravity=(0.0, 0.0, -9.81), fluid_vel=(0.0, 0.0, 0.0), **body_kw):
+    pos = np.vstack([body_pts, fluid_pts])
+    nb_ = len(body_pts)
+    is_bound = np.arange(len(pos)) < nb_
+    vel = np.zeros_like(pos)
+    vel[nb_:] = fluid_vel
+    body = _body_of(body_pts, 0, mass, **body_kw)
+    sim = Simulation(_cfg(step, [body], gravity), pos, vel, np.full(len(pos), RHO0), np.arange(len(pos)), is_bound)
+    return sim, body
+
+
+def _body_rows(sim):
+    """The body's particles in id order (the boundary sort moves them)."""
+    nb_ = sim.nbound
+    rows = np.nonzero(sim.float_body[:nb_] >= 0)[0]
+    return rows[np.argsort(sim.idp[rows])]
+
+
+@pytest.mark.parametrize("step", ["verlet", "symplectic"])
+def test_a_body_in_air_falls_at_g_and_stays_rigid(step):
+    body_pts = _box(0.0, 2.0, 4, 3)
+    fluid_pts = _box(2.5, -1.0, 6, 4)          # far away: the body feels nothing
+    sim, body = _scene(step, body_pts, fluid_pts, mass=3.0)
+    t = 0.0
+    for _ in range(40):
+        t += sim.step()
+    sim.sync_motion()
+    f = sim.feature("floating")
+    z_exact = body.centre[2] - 0.5 * 9.81 * t * t
+    assert abs(f.centre[0, 2] - z_exact) < 1e-9
+    assert abs(f.vel[0, 2] + 9.81 * t) < 1e-9
+    assert np.all(f.vel[0, :2] == 0.0) and np.all(f.omega == 0.0)
+    rows = _body_rows(sim)
+    moved = sim.pos[rows] - body_pts
+    np.testing.assert_allclose(moved, np.tile([0.0, 0.0, z_exact - body.centre[2]], (len(rows), 1)), atol=1e-9)
+    np.testing.assert_allclose(sim.vel[rows, 2], -9.81 * t, atol=1e-9)
+
+
+@pytest.mark.parametrize("step", ["verlet", "symplectic"])
+def test_a_spinning_body_turns_at_its_angular_velocity(step):
+    body_pts = _box(0.0, 2.0, 5, 2)
+    fluid_pts = _box(2.5, -1.0, 6, 4)
+    w = 3.0                                     # rad/s about y (the 2D rotation axis)
+    sim, body = _scene(step, body_pts, fluid_pts, mass=2.0, gravity=(0.0, 0.0, 0.0), omega=(0.0, w, 0.0))
+    t = 0.0
+    for _ in range(60):
+        t += sim.step()
+    sim.sync_motion()
+    c = np.array(body.centre)
+    expect = c + (body_pts - c) @ rodrigues([0.0, w * t, 0.0]).T
+    rows = _body_rows(sim)
+    np.testing.assert_allclose(sim.pos[rows], expect, atol=1e-9)
+    assert w * t > 0.05                          # it did turn by a measurable angle
+    # rigid velocities: v = w x (r - c)
+    r = sim.pos[rows] - c
+    np.testing.assert_allclose(sim.vel[rows], np.cross([0.0, w, 0.0], r), atol=1e-9)
+
+
+def test_fluid_and_body_exchange_momentum_exactly():
+    body_pts = _box(0.0, 0.0, 3, 8)
+    fluid_pts = _box(-0.6, 0.05, 8, 6)          # a block moving at the body (+x), no gravity
+    sim, body = _scene("symplectic", body_pts, fluid_pts, mass=1.5, gravity=(0.0, 0.0, 0.0),
+                       fluid_vel=(1.5, 0.0, 0.0))
+    f = sim.feature("floating")
+    mf = sim.cfg.massfluid
+
+    def momentum():
+        nb_, n = sim.nbound, sim.n
+        return mf * sim.vel[nb_:n].sum(axis=0) + body.mass * f.vel[0]
+
+    p0 = momentum()
+    for _ in range(150):
+        sim.step()
+    p1 = momentum()
+    assert f.vel[0, 0] > 0.02                   # the body was pushed (the fluid reached it)
+    assert f.omega[0, 1] != 0.0                 # off-centre impact: it turns too
+    assert np.abs(p1 - p0).max() < 1e-9 * abs(p0[0])
