@@ -97,6 +97,12 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     "norgeometry/distanceh": {"value", "v"}, "normals/distanceh": {"value", "v"},   # no effect (a warning says)
     # motion
     "motion/objreal": {"ref"},
+    # floating bodies (sphcli.casedef.floatings)
+    "casedef/floatings": set(),
+    "floatings/floating": {"mkbound", "relativeweight"},
+    "floating/massbody": VALUE, "floating/rhopbody": VALUE, "floating/center": XYZ, "floating/inertia": XYZ,
+    "floating/velini": XYZ, "floating/omegaini": XYZ,
+    "inertia/values": {f"v{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)},
     "objreal/begin": {"mov", "start", "finish"},
     "objreal/mvnull": {"id"},
     "objreal/wait": _SEGMENT, "objreal/mvrect": _SEGMENT, "objreal/mvrectace": _SEGMENT,
@@ -170,6 +176,7 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
 
 #: element key -> {attribute DualSPHysics reads and we do not: what to do instead}
 NOT_SUPPORTED: dict[str, dict[str, str]] = {
+    "floatings/floating": {"property": "DEM/Chrono contact properties (RigidAlgorithm 2 and 3) are not supported"},
     "mainlist/fillbox": {a: "set the fill's mk with <setmkbound>/<setmkfluid> before <fillbox>"
                          for a in ("mkbound", "mkfluid")},
 }

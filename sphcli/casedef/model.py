@@ -9,9 +9,9 @@ Structure (DualSPHysics's): ``<case><casedef>`` with ``<predefinition>``, ``<con
 (:class:`~sphcli.casedef.gauges.GaugesSpec`) are parsed here, by the same functions that read them back from the
 resolved case, so their mistakes name this file and line at ``sph gencase``. A boundary mk referenced by a
 ``<motion><objreal ref="mkbound">`` is a moving boundary (ids after the fixed ones, as in DualSPHysics).
-``<normals>`` stays an lxml element (:mod:`sphcli.gencase.case_normals` reads it). ``<initials>``, ``<floatings>``
-and ``<properties>`` change the generated particles and are not supported yet: they raise NotSupportedError rather
-than being ignored.
+``<normals>`` stays an lxml element (:mod:`sphcli.gencase.case_normals` reads it). ``<floatings>`` is read by
+:mod:`sphcli.casedef.floatings`. ``<initials>`` and ``<properties>`` change the generated particles and are not
+supported yet: they raise NotSupportedError rather than being ignored.
 
 Every element's attributes are checked first against :mod:`sphcli.casedef.attributes` (a misspelled attribute is an
 error with "did you mean", one DualSPHysics reads and we do not is refused by name). Loading also runs the mainlist,
@@ -45,10 +45,11 @@ from sphcli.casedef.xmlutil import Ctx, children, nearest, parse_xml
 from sphcli.casedef.special import check_special
 from sphcli.casedef.accinputs import parse_accinputs
 from sphcli.casedef.damping import parse_damping
+from sphcli.casedef.floatings import parse_floatings
 
 CASEDEF_CHILDREN = {"predefinition", "constantsdef", "mkconfig", "geometry", "motion", "normals", "initials",
                     "floatings", "properties"}
-CASEDEF_NOT_SUPPORTED = {"initials", "floatings", "properties"}
+CASEDEF_NOT_SUPPORTED = {"initials", "properties"}
 MAX_MK = 65535          # mk numbers are stored as int32 with room to spare; DualSPHysics's are 16-bit
 EXECUTION_CHILDREN = {"special", "parameters", "particles", "constants", "motion", "vtkout", "domain"}
 
@@ -72,6 +73,7 @@ class CaseDef:
     gauges: GaugesSpec | None = None
     damping: tuple = ()               # solver.features.damping.DampingZone per <dampingzone>
     accinputs: tuple = ()             # sphcli.casedef.accinputs.AccInputSpec per <accinput>
+    floatings: tuple = ()             # sphcli.casedef.floatings.FloatingSpec per <floating>
     draw_shapes: list = field(default_factory=list)   # DrawState.shapes: per paint (line, tag, mk, keys, shape)
     warnings: list = field(default_factory=list)      # 'warning: ...' lines (definition, clipped boxes)
 
@@ -205,7 +207,18 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     damping = parse_damping(special, ctx)
     accinputs = parse_accinputs(special, ctx, [path.parent])
 
+    floatings = parse_floatings(casedef, ctx)
     _check_mk_refs(motion, wavepaddles, mkconfig, ctx)
+    for fl in floatings:
+        if not 0 <= fl.mkbound < mkconfig.boundcount:
+            raise CaseError(f"<floating mkbound=\"{fl.mkbound}\"> is not an mkbound number (0 .. "
+                            f"{mkconfig.boundcount - 1})", file=ctx.file, line=fl.line, element="floating")
+        if fl.mkbound in {o.ref for o in motion.objects}:
+            raise CaseError(f"mkbound {fl.mkbound} is floating and also has a <motion> (<objreal ref>): a body is "
+                            f"one or the other", file=ctx.file, line=fl.line, element="floating")
+        if fl.mkbound in {p.mkbound for p in wavepaddles.pistons}:
+            raise CaseError(f"mkbound {fl.mkbound} is floating and also a wave paddle", file=ctx.file,
+                            line=fl.line, element="floating")
     lattice = Lattice(definition)
     commands = ctx.child(geometry, "commands", required=True)
     ctx.check_children(commands, {"mainlist", "list"})
@@ -222,5 +235,6 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     return CaseDef(path=path, name=case_name(path), tree=tree, names=dict(ctx.names), constantsdef=constants,
                    mkconfig=mkconfig, definition=definition, lattice=lattice, parameters=parameters,
                    domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], motion=motion,
-                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs, draw_shapes=state.shapes,
+                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs, floatings=floatings,
+                   draw_shapes=state.shapes,
                    warnings=definition_warnings(definition, ctx) + state.warnings)

@@ -7,7 +7,8 @@ from the particle file), ``parameters`` (key -> typed value, defaults applied), 
 xyz)), ``counts`` and ``mkblocks`` (as :mod:`sphcli.io.partio`), ``mkconfig`` (the mk mapping,
 :class:`~sphcli.casedef.mk.MkConfig`), ``motion`` (:class:`~sphcli.casedef.wavepaddles.MotionDef`),
 ``wavepaddles`` (:class:`~sphcli.casedef.wavepaddles.WavePaddles`), ``gauges``
-(:class:`~sphcli.casedef.gauges.GaugesSpec` or None) and ``damping`` (the zones, :mod:`sphcli.casedef.damping`).
+(:class:`~sphcli.casedef.gauges.GaugesSpec` or None), ``damping`` (the zones, :mod:`sphcli.casedef.damping`) and
+``floatings`` (the bodies with their mass, centre and inertia, :mod:`sphcli.casedef.floatings`).
 gencase builds the same object in memory before it writes anything, to check the case against its particles (:func:`sphcli.run.motion.check_motion`).
 
 It also reads a processed case XML written by DualSPHysics's GenCase (``cs0`` then follows from B, gamma and rhop0,
@@ -29,6 +30,7 @@ from sphcli.casedef.parameters import parse_parameters
 from sphcli.casedef.special import check_special
 from sphcli.casedef.accinputs import parse_accinputs
 from sphcli.casedef.damping import parse_damping
+from sphcli.casedef.floatings import read_resolved_floatings
 from sphcli.casedef.wavepaddles import MotionDef, WavePaddles, parse_motion, parse_wavepaddles
 from sphcli.casedef.xmlutil import Ctx, children, parse_xml
 
@@ -51,6 +53,7 @@ class ResolvedCase:
     gauges: GaugesSpec | None = None
     damping: tuple = ()               # solver.features.damping.DampingZone per <dampingzone>
     accinputs: tuple = ()             # sphcli.casedef.accinputs.AccInputSpec per <accinput>
+    floatings: tuple = ()             # sphcli.casedef.floatings.ResolvedFloating per floating body
 
     def bound_blocks(self) -> dict:
         """Boundary mk blocks by mkbound."""
@@ -148,7 +151,8 @@ def load_resolved_case(outdir_or_xml) -> ResolvedCase:
                         motion=parse_motion(casedef, ctx, base_dir=[xml_path.parent, Path.cwd()]),
                         wavepaddles=parse_wavepaddles(ex, ctx, gravity=constants.gravity_abs),
                         gauges=parse_gauges(special, ctx), damping=parse_damping(special, ctx),
-                        accinputs=parse_accinputs(special, ctx, [xml_path.parent, Path.cwd()]))
+                        accinputs=parse_accinputs(special, ctx, [xml_path.parent, Path.cwd()]),
+                        floatings=read_resolved_floatings(parts, ctx))
 
 
 def _mkconfig(root, parts, ctx: Ctx) -> MkConfig:

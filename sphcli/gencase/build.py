@@ -28,13 +28,14 @@ import numpy as np
 from lxml import etree
 
 from sphcli.casedef.constantsdef import CaseConstants, hydrostatic_density
+from sphcli.casedef.floatings import resolve_floatings, write_floating_children
 from sphcli.casedef.mk import refmotion_order
 from sphcli.casedef.model import CaseDef
 from sphcli.casedef.resolved import ResolvedCase
 from sphcli.errors import CaseError, UserError
 from sphcli.gencase import checks
 from sphcli.io.atomic import atomic_path
-from sphcli.io.partio import (TYPE_FIXED, TYPE_FLUID, TYPE_MOVING, TYPE_NAMES, MkBlock, PartData, list_parts,
+from sphcli.io.partio import (TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING, TYPE_NAMES, MkBlock, PartData, list_parts,
                               write_particles)
 from sphcli.io.vtk import particles_vtk_bytes
 
@@ -129,7 +130,7 @@ def _sub(parent, tag, **attrs):
     return e
 
 
-def _case_xml(case: CaseDef, c: dict, mkblocks, counts, domain, moving_order) -> bytes:
+def _case_xml(case: CaseDef, c: dict, mkblocks, counts, domain, moving_order, floatings=()) -> bytes:
     root = etree.fromstring(etree.tostring(case.root))      # a deep copy, line numbers irrelevant now
     _resolve_expressions(root, case)
     root.set("app", "sphcli gencase")
@@ -149,7 +150,9 @@ def _case_xml(case: CaseDef, c: dict, mkblocks, counts, domain, moving_order) ->
         attrs = {kind: str(n), "mk": str(b.mk), "begin": str(b.begin), "count": str(b.count)}
         if b.type == TYPE_MOVING:
             attrs["refmotion"] = str(moving_order.index(n))
-        _sub(parts, TYPE_NAMES[b.type], **attrs)
+        e = _sub(parts, TYPE_NAMES[b.type], **attrs)
+        if b.type == TYPE_FLOATING:
+            write_floating_children(e, next(f for f in floatings if f.begin == b.begin), _sub, _fmt)
     ct = _sub(ex, "constants")
     _sub(ct, "data2d", value="true" if c["data2d"] else "false")
     _sub(ct, "data2dposy", value=_fmt(case.definition.data2dposy))
@@ -183,6 +186,9 @@ def build(case: CaseDef, outdir=None) -> Built:
     if moving_order:
         moving_mk = np.array([mkc.bound_mk(m) for m in moving_order], dtype=np.int32)
         ptype[(~fluid_mk) & np.isin(mk, moving_mk)] = TYPE_MOVING
+    if case.floatings:           # floating bodies: after the moving boundaries, before the fluid (DualSPHysics's order)
+        float_mk = np.array([mkc.bound_mk(f.mkbound) for f in case.floatings], dtype=np.int32)
+        ptype[(~fluid_mk) & np.isin(mk, float_mk)] = TYPE_FLOATING
     order = np.lexsort((keys, mk, ptype))
     keys, mk, ptype = keys[order], mk[order], ptype[order]
     lat = case.lattice
@@ -207,11 +213,14 @@ def build(case: CaseDef, outdir=None) -> Built:
     ends = np.concatenate([change, [len(mk)]])
     mkblocks = [MkBlock(int(mk[s]), int(ptype[s]), int(s), int(e - s)) for s, e in zip(starts, ends)]
     counts = {"casenp": len(mk), "casenfixed": int(np.sum(ptype == TYPE_FIXED)),
-              "casenmoving": int(np.sum(ptype == TYPE_MOVING)), "casenfloat": 0, "casenfluid": int(fluid.sum())}
+              "casenmoving": int(np.sum(ptype == TYPE_MOVING)),
+              "casenfloat": int(np.sum(ptype == TYPE_FLOATING)), "casenfluid": int(fluid.sum())}
     pmin, pmax = tuple(map(float, pos.min(0))), tuple(map(float, pos.max(0)))
     domain = case.domain_spec.resolve(pmin, pmax)
     checks.check_domain(case, pos, ptype, domain)
     constants = CaseConstants.from_computed(c, case.definition.data2dposy)
+    floatings = resolve_floatings(case.floatings, mkblocks, mkc, pos, c["dp"], 2 if c["data2d"] else 3, c["rhop0"],
+                                  file=str(case.path))
     data = PartData(idp=np.arange(len(mk), dtype=np.uint32), pos=pos, vel=np.zeros((len(mk), 3), np.float32),
                     rhop=rhop.astype(np.float32), constants=constants.part_attributes(), counts=counts,
                     mkblocks=mkblocks)
@@ -220,7 +229,8 @@ def build(case: CaseDef, outdir=None) -> Built:
     resolved = ResolvedCase(name=case.name, xml_path=outdir / f"{case.name}.xml",
                             particles_path=outdir / f"{case.name}.h5", constants=constants,
                             parameters=case.parameters, domain=domain, counts=counts, mkblocks=mkblocks,
-                            mkconfig=mkc, motion=case.motion, wavepaddles=case.wavepaddles, gauges=case.gauges)
+                            mkconfig=mkc, motion=case.motion, wavepaddles=case.wavepaddles, gauges=case.gauges,
+                            floatings=floatings)
     warnings = list(getattr(case, "warnings", [])) + checks.physics_warnings(case, c) \
         + checks.gauge_warnings(case, domain)
     from sphcli.run.motion import check_motion
@@ -231,7 +241,7 @@ def build(case: CaseDef, outdir=None) -> Built:
         normal, bdist, how = gencase_normals.compute(case, pos, keys, ~fluid, c)
         data.extra = {"normal": normal, "bdist": bdist}
         data.extra_how = how
-    xml = _case_xml(case, c, mkblocks, counts, domain, moving_order)
+    xml = _case_xml(case, c, mkblocks, counts, domain, moving_order, floatings)
     return Built(data, c, mkblocks, domain, xml, (pmin, pmax), mk, resolved, warnings)
 
 

@@ -39,11 +39,14 @@ from solver.codes import REASONS
 from sphcli.casedef import load_resolved_case
 from sphcli.errors import DamagedFileError, SimulationError, UserError
 from sphcli.io.atomic import TEMP_NAME, atomic_path, atomic_write_text, not_writable, remove_stale_temporaries
-from sphcli.io.partio import (TYPE_FLUID, PartData, create_checked, h5_create, h5_reason, list_parts, part_path,
-                              read_particles, write_particles)
+from sphcli.io.partio import (TYPE_FLOATING, TYPE_FLUID, PartData, create_checked, h5_create, h5_reason, list_parts,
+                              part_path, read_particles, write_particles)
 from sphcli.run.config import config_warnings, plain, solver_config
 
 STATS_HEADER = "Part;Time [s];Steps;DtMean [s];DtMin [s];DtMax [s];DtMinClamped;Excluded;Np;Wall [s];PartSteps/s"
+FLOATING_HEADER = ("Part;Time [s];Mkbound;CenterX [m];CenterY [m];CenterZ [m];VelX [m/s];VelY [m/s];VelZ [m/s];"
+                   "OmegaX [rad/s];OmegaY [rad/s];OmegaZ [rad/s];ForceX [N];ForceY [N];ForceZ [N];"
+                   "TorqueX [N m];TorqueY [N m];TorqueZ [N m]")
 RUN_RECORD = "Run.json"
 # parameters a continued run may change without becoming another case
 RUN_LENGTH_KEYS = ("TimeMax", "TimeOut")
@@ -125,8 +128,10 @@ class Run:
         set_threads(self.threads)
         self.init = init
         is_bound = init.type != TYPE_FLUID
-        if np.any(init.type == 2):
-            raise UserError("floating bodies are not supported yet", file=str(self.case.xml_path))
+        if np.any(init.type == TYPE_FLOATING) and not self.case.floatings:
+            raise UserError("the particle file has floating particles but the case lists no floating body (no "
+                            "<floating> block in <execution><particles>): run sph gencase again",
+                            file=str(self.case.xml_path))
         mdbc = {}
         if self.cfg.choices.boundary == "mdbc":       # normals from the initial particle file (gencase)
             if "normal" not in init.extra or "bdist" not in init.extra:
@@ -146,6 +151,7 @@ class Run:
         init.extra = {}
         self.part = 0
         self.stats_rows = []
+        self.floating_rows = []        # data/FloatingMotion.csv: one row per body per part
         self.resumed_from = None
         self._is_fluid = np.zeros(0, dtype=bool)
         self.gauges = self._make_gauges()
@@ -339,6 +345,20 @@ class Run:
     def _write_stats(self):
         atomic_write_text(self.datadir / "RunStats.csv", "\n".join([STATS_HEADER] + self.stats_rows) + "\n")
 
+    def _write_floating(self, part: int):
+        """data/FloatingMotion.csv: each body's centre, velocity, angular velocity and the force of the fluid and the
+        other boundaries on it, at every part."""
+        f = self.sim.feature("floating")
+        if f is None:
+            return
+        self.floating_rows = [r for r in self.floating_rows if _row_part(r) != part]
+        table = f.bodies_table()
+        for k, b in enumerate(f.bodies):
+            vals = list(table[k, 0:9]) + list(f.sums[k, 0:6])
+            self.floating_rows.append(f"{part};{self.sim.time:.9g};{b.mk};" + ";".join(f"{v:.9g}" for v in vals))
+        atomic_write_text(self.datadir / "FloatingMotion.csv",
+                          "\n".join([FLOATING_HEADER] + self.floating_rows) + "\n")
+
     def _save_part(self, part: int, wall: float):
         st = self.sim.stats
         nexcl = self._write_excluded(part)
@@ -351,6 +371,7 @@ class Run:
                                f"{nexcl};{self.sim.n};{wall:.4g};{speed:.4g}")
         self._write_stats()
         write_particles(part_path(self.outdir, part), self._part_data(part))
+        self._write_floating(part)
         self._write_restart(part)
         if self.gauges is not None:
             self.gauges.flush()
@@ -413,6 +434,10 @@ class Run:
                     kept[k] = r                     # one row per part: the last one written
             self.stats_rows = [kept[k] for k in sorted(kept)]
             self._write_stats()
+        fm = self.datadir / "FloatingMotion.csv"
+        if fm.exists():
+            self.floating_rows = [r for r in fm.read_text(errors="replace").splitlines()[1:]
+                                  if _row_part(r) is not None and _row_part(r) <= part]
         self._write_record()          # this run's TimeMax from now on (an older run without a record adopts one)
         self.resumed_from = part
 
@@ -486,7 +511,7 @@ class Run:
             self.log(f"resuming {self.outdir} from part {self.part} at t = {sim.time:.6g} s")
         for line in (self.motion.describe() if self.motion is not None else []):
             self.log(line)
-        for line in damping_lines(sim) + accinput_lines(sim):
+        for line in damping_lines(sim) + accinput_lines(sim) + floating_lines(sim):
             self.log(line)
         bar = None
         if self.progress and sys.stderr.isatty():
@@ -614,6 +639,19 @@ def accinput_lines(sim) -> list[str]:
         out.append(f"accinput: particles id {g.id_begin}..{g.id_end - 1}, {len(g.times)} samples over "
                    f"{g.times[0]:g}..{g.times[-1]:g} s, active {g.start:g}..{g.end:g} s, global gravity "
                    f"{'on' if g.globalgravity else 'off'}" + (f", rotation about {_pt(g.centre)}" if rot else ""))
+    return out
+
+
+def floating_lines(sim) -> list[str]:
+    """One log line per floating body: its particles, mass, centre and the FtPause."""
+    f = sim.feature("floating")
+    if f is None:
+        return []
+    out = []
+    for k, b in enumerate(f.bodies):
+        out.append(f"floating mkbound {b.mk}: {b.id_end - b.id_begin} particles (ids {b.id_begin}..{b.id_end - 1}), "
+                   f"mass {b.mass:.6g} kg, centre {_pt(b.centre)}"
+                   + (f", held until FtPause = {f.pause:g} s" if f.pause > 0 else ""))
     return out
 
 

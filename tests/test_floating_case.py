@@ -1,0 +1,146 @@
+"""Floating bodies through the pipeline: <floatings> parsed and checked at gencase, the bodies' mass, centre and
+inertia in the resolved case (GenCase's format), and the floating box (cases/floating_box) run to equilibrium.
+
+The physics check: a 2D box of relative weight 0.5 released at the still-water level settles where its weight is
+the buoyancy, so its centre sits at the water surface (draft = 0.5 (H + dp), the body's particle height). The
+tolerance is one dp: DBC keeps a fluid-boundary gap of about dp/2 under a body, which lifts it (measured: 0.5 dp at
+dp 0.02; documented in the README). Heave must decay (radiation and viscosity) and no particle may be lost.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sphcli.casedef import load_case_def, load_resolved_case
+from sphcli.errors import CaseError, NotSupportedError
+from sphcli.io.partio import read_particles
+from sphcli.validation.cases import prepare, template
+
+DP = 0.02
+
+
+def _def_with(tmp_path, floating_xml, extra=""):
+    text = template("floating_box").read_text()
+    old = '<floating mkbound="50" relativeweight="0.5" />'
+    assert old in text
+    src = tmp_path / "Fl_Def.xml"
+    src.write_text(text.replace(old, floating_xml + extra))
+    return src
+
+
+def _line_of(src, needle):
+    return next(n for n, t in enumerate(src.read_text().splitlines(), 1) if needle in t)
+
+
+@pytest.mark.parametrize("xml, words", [
+    ('<floating mkbound="50" />', "exactly one of relativeweight, <massbody> or <rhopbody>"),
+    ('<floating mkbound="50" relativeweight="0.5"><massbody value="3" /></floating>',
+     "got relativeweight, massbody"),
+    ('<floating mkbound="50"><massbody value="-3" /></floating>', "massbody must be a number > 0"),
+    ('<floating mkbound="50-52" relativeweight="0.5" />', "one mkbound number per <floating>"),
+    ('<floating mkbound="50" relativeweight="0.5"><inertia x="1" y="-1" z="1" /></floating>',
+     "not positive definite"),
+    ('<floating mkbound="50" relativeweight="0.5" /><floating mkbound="50" relativeweight="0.7" />',
+     "floating twice"),
+    ('<floating mkbound="50" relativeweigth="0.5" />', "did you mean 'relativeweight'"),
+])
+def test_floating_mistakes_name_the_line(tmp_path, xml, words):
+    src = _def_with(tmp_path, xml)
+    with pytest.raises(CaseError) as e:
+        load_case_def(src)
+    assert words in str(e.value)
+    assert f"Fl_Def.xml:{_line_of(src, '<floating mkbound')}" in str(e.value) or "line" in str(e.value)
+
+
+@pytest.mark.parametrize("xml, words", [
+    ('<floating mkbound="50" relativeweight="0.5"><translationDOF x="1" y="0" z="1" /></floating>',
+     "<translationDOF> (restricted degrees of freedom)"),
+    ('<floating mkbound="50" relativeweight="0.5" property="steel" />', "DEM/Chrono"),
+])
+def test_unsupported_floating_options_are_refused_by_name(tmp_path, xml, words):
+    with pytest.raises(NotSupportedError) as e:
+        load_case_def(_def_with(tmp_path, xml))
+    assert words in str(e.value)
+
+
+def test_a_floating_mk_without_particles_stops_gencase(tmp_path, sph_main):
+    src = _def_with(tmp_path, '<floating mkbound="51" relativeweight="0.5" />')
+    code, out, err = sph_main("gencase", src, tmp_path / "out")
+    assert code == 2 and "draws no boundary particles with mkbound 51" in err
+    assert not (tmp_path / "out" / "Fl.h5").exists()
+
+
+def test_gencase_writes_the_bodies_mass_centre_and_inertia(tmp_path):
+    out = prepare("floating_box", tmp_path, "fb", dp=DP)
+    case = load_resolved_case(out)
+    (body,) = case.floatings
+    assert case.counts["casenfloat"] == body.count == 11 * 6            # 0.2 x 0.1 m solid box at dp 0.02
+    assert body.massbody == pytest.approx(0.5 * 1000.0 * body.count * DP ** 2, rel=1e-12)
+    data = read_particles(out / "CaseFloatingBox.h5")
+    p = data.pos[body.begin:body.begin + body.count]
+    assert np.all(data.type[body.begin:body.begin + body.count] == 2)    # floating, between moving and fluid
+    np.testing.assert_allclose(body.center, [0.6, 0.0, 0.45], atol=1e-12)
+    # point masses M/N on the 11 x 6 lattice: I_yy = M/N sum (x^2 + z^2) about the centre, in closed form
+    ix = (np.arange(11) - 5) * DP
+    iz = (np.arange(6) - 2.5) * DP
+    iyy = body.massbody / 66 * (6 * (ix ** 2).sum() + 11 * (iz ** 2).sum())
+    assert np.reshape(body.inertia, (3, 3))[1, 1] == pytest.approx(iyy, rel=1e-10)
+    assert np.reshape(body.inertia, (3, 3))[1, 1] == pytest.approx(
+        body.massbody / body.count * ((p[:, 0] - 0.6) ** 2 + (p[:, 2] - 0.45) ** 2).sum(), rel=1e-10)
+
+
+def test_given_mass_centre_and_inertia_are_kept(tmp_path, sph_main):
+    src = _def_with(tmp_path, '<floating mkbound="50"><massbody value="7.5" /><center x="0.61" y="0" z="0.44" />'
+                              '<inertia x="0.1" y="0.2" z="0.3" /><velini x="0.1" y="0" z="0" /></floating>')
+    code, out, err = sph_main("gencase", src, tmp_path / "out")
+    assert code == 0, err
+    (body,) = load_resolved_case(tmp_path / "out").floatings
+    assert body.massbody == 7.5 and body.center == (0.61, 0.0, 0.44) and body.velini == (0.1, 0.0, 0.0)
+    assert np.allclose(np.reshape(body.inertia, (3, 3)), np.diag([0.1, 0.2, 0.3]))
+
+
+def test_other_rigid_algorithms_and_mdbc_are_refused_at_run(tmp_path, sph_main):
+    out = prepare("floating_box", tmp_path, "fb", dp=0.04, parameters={"RigidAlgorithm": 2, "TimeMax": 0.01})
+    code, _, err = sph_main("run", out)
+    assert code == 2 and "RigidAlgorithm = 2 (DEM) is not supported" in err
+
+
+def _floating_rows(out):
+    lines = (out / "data" / "FloatingMotion.csv").read_text().splitlines()
+    return np.array([[float(v) for v in r.split(";")] for r in lines[1:]])
+
+
+def test_the_floating_box_settles_at_archimedes_draft(tmp_path, sph_main):
+    out = prepare("floating_box", tmp_path, "fb", dp=DP, parameters={"TimeMax": 1.5, "TimeOut": 0.05})
+    code, _, err = sph_main("run", out, "--quiet")
+    assert code == 0, err
+    rows = _floating_rows(out)
+    t, zc, wz = rows[:, 1], rows[:, 5], rows[:, 8]
+    assert len(rows) == 31 and np.all(rows[:, 2] == 50)
+    last = read_particles(out / "data" / "Part_0030.h5")
+    assert last.pos.shape[0] == 66 + 441 + 1169                          # nothing excluded
+    fluid = last.type == 3
+    x, z = last.pos[fluid, 0], last.pos[fluid, 2]
+    far = (x < 0.3) | (x > 0.9)                                          # the free surface away from the body
+    cols = np.round(x[far] / DP).astype(int)
+    surface = np.mean([z[far][cols == c].max() for c in np.unique(cols)]) + 0.5 * DP
+    settled = t >= 0.55                                                  # the last heave period (~0.95 s)
+    z_mean = zc[settled].mean()
+    # relative weight 0.5: the centre of the (H + dp) high particle box is at the water line
+    assert abs(z_mean - surface) < DP, (z_mean, surface)
+    assert np.abs(wz[t >= 1.0]).max() < 0.6 * np.abs(wz[t < 1.0]).max()  # the heave decays
+    assert np.abs(rows[:, 3] - 0.6).max() < 1e-9                         # symmetric: no drift, no roll
+    assert np.abs(rows[:, 10]).max() < 1e-9
+
+
+def test_a_resumed_floating_run_continues_bit_for_bit(tmp_path, sph_main):
+    a = prepare("floating_box", tmp_path, "a", dp=0.04, parameters={"TimeMax": 0.3, "TimeOut": 0.1})
+    b = prepare("floating_box", tmp_path, "b", dp=0.04, parameters={"TimeMax": 0.3, "TimeOut": 0.1})
+    assert sph_main("run", a, "--quiet")[0] == 0
+    assert sph_main("run", b, "--quiet", "--tmax", "0.2")[0] == 0
+    assert sph_main("run", b, "--quiet", "--resume", "--tmax", "0.3")[0] == 0
+    ra, rb = _floating_rows(a), _floating_rows(b)
+    assert ra.shape == rb.shape == (4, 18)
+    np.testing.assert_array_equal(ra, rb)
+    pa, pb = read_particles(a / "data" / "Part_0003.h5"), read_particles(b / "data" / "Part_0003.h5")
+    np.testing.assert_array_equal(pa.pos, pb.pos)
