@@ -26,7 +26,8 @@ R_b); their densities are the boundary model's (DBC). Until ``ftpause`` (DualSPH
 Differences from DualSPHysics, on purpose: the fluid sees a floating particle with the boundary particle mass
 (DualSPHysics gives it M_b / N_b); a body's mass enters only its own equations of motion. The equilibrium (the
 buoyancy) is the same: the boundary densities adjust until the pressure holds the fluid. In 2D the motion stays in
-the x-z plane (force y and torques x, z are dropped).
+the x-z plane (force y and torques x, z are dropped). Near a periodic side a body feels the fluid across it; a body
+that crosses the side stops the run with a diagnostic.
 
 Arrays (boundary block, matched by id on a resume): ``float_body`` (body index, -1 for other boundary rows),
 ``float_pos0`` (initial position) and ``float_force`` (work). A scene without floating bodies has none of this.
@@ -113,8 +114,6 @@ class FloatingBodies(Feature):
         bodies = tuple(getattr(sim.cfg, "floatings", ()) or ())
         if not bodies:
             return None
-        if any(sim.ch.periodic):
-            raise ValueError("floating bodies in a periodic scene are not supported")
         if sim.ch.boundary != "dbc":
             raise ValueError("floating bodies need DBC boundaries (Boundary 1); mDBC on floating bodies is not "
                              "supported")
@@ -210,7 +209,8 @@ class FloatingBodies(Feature):
         out = (sim.cell[:nb_] == sim.grid.ncells) & (a["float_body"] >= 0)
         if np.any(out):
             bad = np.nonzero(out)[0]
-            sim.fail("floating", f"{len(bad)} floating particle(s) left the domain", bad)
+            why = " (or crossed a periodic side: a body across one is not supported)" if any(sim.ch.periodic) else ""
+            sim.fail("floating", f"{len(bad)} floating particle(s) left the domain{why}", bad)
         sim.sort_boundary()
 
     def bodies_table(self) -> np.ndarray:

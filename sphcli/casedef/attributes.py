@@ -97,6 +97,10 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     "norgeometry/distanceh": {"value", "v"}, "normals/distanceh": {"value", "v"},   # no effect (a warning says)
     # motion
     "motion/objreal": {"ref"},
+    # initial conditions (sphcli.casedef.initials)
+    "casedef/initials": set(),
+    "initials/velocity": {"mkfluid", "mkbound", "x", "y", "z"},
+    "initials/moverandom": {"mkfluid", "mkbound", "randomseed", "dpxyz"},
     # floating bodies (sphcli.casedef.floatings)
     "casedef/floatings": set(),
     "floatings/floating": {"mkbound", "relativeweight"},

@@ -10,8 +10,8 @@ Structure (DualSPHysics's): ``<case><casedef>`` with ``<predefinition>``, ``<con
 resolved case, so their mistakes name this file and line at ``sph gencase``. A boundary mk referenced by a
 ``<motion><objreal ref="mkbound">`` is a moving boundary (ids after the fixed ones, as in DualSPHysics).
 ``<normals>`` stays an lxml element (:mod:`sphcli.gencase.case_normals` reads it). ``<floatings>`` is read by
-:mod:`sphcli.casedef.floatings`. ``<initials>`` and ``<properties>`` change the generated particles and are not
-supported yet: they raise NotSupportedError rather than being ignored.
+:mod:`sphcli.casedef.floatings`, ``<initials>`` by :mod:`sphcli.casedef.initials`. ``<properties>`` changes the
+generated particles and is not supported yet: it raises NotSupportedError rather than being ignored.
 
 Every element's attributes are checked first against :mod:`sphcli.casedef.attributes` (a misspelled attribute is an
 error with "did you mean", one DualSPHysics reads and we do not is refused by name). Loading also runs the mainlist,
@@ -46,10 +46,11 @@ from sphcli.casedef.special import check_special
 from sphcli.casedef.accinputs import parse_accinputs
 from sphcli.casedef.damping import parse_damping
 from sphcli.casedef.floatings import parse_floatings
+from sphcli.casedef.initials import parse_initials
 
 CASEDEF_CHILDREN = {"predefinition", "constantsdef", "mkconfig", "geometry", "motion", "normals", "initials",
                     "floatings", "properties"}
-CASEDEF_NOT_SUPPORTED = {"initials", "properties"}
+CASEDEF_NOT_SUPPORTED = {"properties"}
 MAX_MK = 65535          # mk numbers are stored as int32 with room to spare; DualSPHysics's are 16-bit
 EXECUTION_CHILDREN = {"special", "parameters", "particles", "constants", "motion", "vtkout", "domain"}
 
@@ -74,6 +75,7 @@ class CaseDef:
     damping: tuple = ()               # solver.features.damping.DampingZone per <dampingzone>
     accinputs: tuple = ()             # sphcli.casedef.accinputs.AccInputSpec per <accinput>
     floatings: tuple = ()             # sphcli.casedef.floatings.FloatingSpec per <floating>
+    initials: tuple = ()              # sphcli.casedef.initials.InitialOp per <initials> child, in order
     draw_shapes: list = field(default_factory=list)   # DrawState.shapes: per paint (line, tag, mk, keys, shape)
     warnings: list = field(default_factory=list)      # 'warning: ...' lines (definition, clipped boxes)
 
@@ -208,6 +210,7 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     accinputs = parse_accinputs(special, ctx, [path.parent])
 
     floatings = parse_floatings(casedef, ctx)
+    initials = parse_initials(casedef, ctx)
     _check_mk_refs(motion, wavepaddles, mkconfig, ctx)
     for fl in floatings:
         if not 0 <= fl.mkbound < mkconfig.boundcount:
@@ -235,6 +238,6 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     return CaseDef(path=path, name=case_name(path), tree=tree, names=dict(ctx.names), constantsdef=constants,
                    mkconfig=mkconfig, definition=definition, lattice=lattice, parameters=parameters,
                    domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], motion=motion,
-                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs, floatings=floatings,
+                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs, floatings=floatings, initials=initials,
                    draw_shapes=state.shapes,
                    warnings=definition_warnings(definition, ctx) + state.warnings)

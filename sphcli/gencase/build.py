@@ -29,6 +29,7 @@ from lxml import etree
 
 from sphcli.casedef.constantsdef import CaseConstants, hydrostatic_density
 from sphcli.casedef.floatings import resolve_floatings, write_floating_children
+from sphcli.casedef.initials import apply_initials
 from sphcli.casedef.mk import refmotion_order
 from sphcli.casedef.model import CaseDef
 from sphcli.casedef.resolved import ResolvedCase
@@ -215,13 +216,16 @@ def build(case: CaseDef, outdir=None) -> Built:
     counts = {"casenp": len(mk), "casenfixed": int(np.sum(ptype == TYPE_FIXED)),
               "casenmoving": int(np.sum(ptype == TYPE_MOVING)),
               "casenfloat": int(np.sum(ptype == TYPE_FLOATING)), "casenfluid": int(fluid.sum())}
+    vel = np.zeros((len(mk), 3), np.float64)
+    if case.initials:            # GenCase's order: initial conditions, then the floating bodies' centre and inertia
+        apply_initials(case.initials, mk, pos, vel, mkc, 2 if c["data2d"] else 3, file=str(case.path))
     pmin, pmax = tuple(map(float, pos.min(0))), tuple(map(float, pos.max(0)))
     domain = case.domain_spec.resolve(pmin, pmax)
     checks.check_domain(case, pos, ptype, domain)
     constants = CaseConstants.from_computed(c, case.definition.data2dposy)
     floatings = resolve_floatings(case.floatings, mkblocks, mkc, pos, c["dp"], 2 if c["data2d"] else 3, c["rhop0"],
                                   file=str(case.path))
-    data = PartData(idp=np.arange(len(mk), dtype=np.uint32), pos=pos, vel=np.zeros((len(mk), 3), np.float32),
+    data = PartData(idp=np.arange(len(mk), dtype=np.uint32), pos=pos, vel=vel.astype(np.float32),
                     rhop=rhop.astype(np.float32), constants=constants.part_attributes(), counts=counts,
                     mkblocks=mkblocks)
     # the case as sph run will load it, with the Def's typed sections (errors name the *_Def.xml and its line)

@@ -154,7 +154,7 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2,
         domain_min=tuple(map(float, lo)), domain_max=tuple(map(float, hi)),
         data2dposy=float(c.data2dposy or 0.0), damping=tuple(getattr(case, "damping", ())),
         accinputs=_accinputs(case), period=tuple(period),
-        floatings=_floatings(case, params, boundary, periodic), ftpause=float(params.get("FtPause") or 0.0),
+        floatings=_floatings(case, params, boundary), ftpause=float(params.get("FtPause") or 0.0),
         shift_coef=float(params.get("ShiftCoef") if params.get("ShiftCoef") is not None else -2.0),
         shift_tfs=float(params.get("ShiftTFS") or 0.0))
     if boundary == "mdbc":       # MdbcThreshold: minimum kernel sum at the ghost node for a correction
@@ -213,9 +213,9 @@ def _accinputs(case) -> tuple:
     return tuple(out)
 
 
-def _floatings(case, params, boundary, periodic) -> tuple:
+def _floatings(case, params, boundary) -> tuple:
     """The case's floating bodies as the solver's (:class:`solver.features.floating.FloatingBody`), after the
-    checks of what we run with them: RigidAlgorithm 1 (SPH contact), DBC, no periodicity."""
+    checks of what we run with them: RigidAlgorithm 1 (SPH contact), DBC."""
     bodies = getattr(case, "floatings", ())
     if not bodies:
         return ()
@@ -229,9 +229,6 @@ def _floatings(case, params, boundary, periodic) -> tuple:
     if boundary != "dbc":
         raise NotSupportedError("floating bodies with mDBC (Boundary = 2) are not supported yet: use Boundary 1 "
                                 "(DBC)", file=xml, element="parameter")
-    if any(periodic):
-        raise NotSupportedError("floating bodies in a periodic case are not supported yet", file=xml,
-                                element="parameter")
     return tuple(FloatingBody(mk=f.mkbound, id_begin=f.begin, id_end=f.begin + f.count, mass=f.massbody,
                               centre=tuple(f.center), inertia=tuple(f.inertia), velocity=tuple(f.velini),
                               omega=tuple(f.omegaini)) for f in bodies)

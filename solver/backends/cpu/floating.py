@@ -15,7 +15,7 @@ from solver.config import Choices
 from solver.kernels import kernel_functions
 from solver.terms.viscosity import viscosity_function
 
-from .neighbours import cell_coords, cell_row_range, neighbour_window
+from .neighbours import cell_coords, cell_row_range, neighbour_window, pick_window, wrap_windows
 
 
 @functools.lru_cache(maxsize=None)
@@ -28,13 +28,51 @@ def build_floating_forces(choices: Choices):
     * the pressure term -m_j m_k (p_j + p_k)/(rho_j rho_k) grad_j W of each boundary neighbour k that is not of
       j's body (fixed walls, moving objects, other bodies: DualSPHysics's RigidAlgorithm 1, contact through SPH).
 
-    Rows that are not floating are left as they are. Not for periodic scenes (refused by the feature).
+    Rows that are not floating are left as they are. Periodic axes walk the pair loop's wrapped cell windows, so a
+    body near a periodic side feels the fluid across it.
     """
     _, kernel_f = kernel_functions(choices.kernel)
     visc = viscosity_function("artificial" if choices.visco == "artificial" else "laminar")
     sps = choices.visco == "laminar_sps"
     three_d = choices.dim == 3
     reach = choices.cell_div
+    px, py = bool(choices.periodic[0]), bool(choices.periodic[1])
+    nwx = 3 if px else 1
+    nwy = 3 if py else 1
+
+    @nb.njit(inline="always", error_model="numpy")
+    def pair_force(i, side, xj, yj, zj, uj, vj, wj, rhoj, pj, pos, vel, rho, press, tau, C):
+        """The force on the floating particle j (at xj, yj, zj: its image across a periodic side) from neighbour i:
+        side 0, fluid: -m_i times the pair loop's term of i from j; side 1, boundary: the pressure term on j."""
+        # r_i - r_j: the fluid particle's view, as in the pair loop
+        dx = pos[i, 0] - xj
+        dy = pos[i, 1] - yj if three_d else 0.0
+        dz = pos[i, 2] - zj
+        r2 = dx * dx + dy * dy + dz * dz
+        if r2 >= C.four_h2:
+            return 0.0, 0.0, 0.0
+        f = kernel_f(r2, C.h, C.kg)
+        gx = f * dx
+        gy = f * dy
+        gz = f * dz
+        rhoi = rho[i]
+        if side == 1:
+            # on j from boundary k = i: -m_j m_k (p_j + p_k)/(rho_j rho_k) grad_j W, grad_j W = -(f dx, f dy, f dz)
+            s = C.massb * C.massb * (pj + press[i]) / (rhoj * rhoi)
+            return s * gx, s * gy, s * gz
+        ux = vel[i, 0] - uj
+        uy = vel[i, 1] - vj if three_d else 0.0
+        uz = vel[i, 2] - wj
+        prs = C.massb * (press[i] + pj) / (rhoi * rhoj)
+        vx, vy, vz = visc(dx, dy, dz, ux, uy, uz, r2, gx, gy, gz, rhoi, rhoj, C.massb, C.visco_bound, C)
+        ax = vx - prs * gx
+        ay = vy - prs * gy
+        az = vz - prs * gz
+        if sps:
+            ax += C.massb * (tau[i, 0] * gx + tau[i, 1] * gy + tau[i, 2] * gz)
+            ay += C.massb * (tau[i, 1] * gx + tau[i, 3] * gy + tau[i, 4] * gz)
+            az += C.massb * (tau[i, 2] * gx + tau[i, 4] * gy + tau[i, 5] * gz)
+        return -C.massf * ax, -C.massf * ay, -C.massf * az
 
     @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"}, error_model="numpy")
     def floating_forces(pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force):
@@ -52,54 +90,28 @@ def build_floating_forces(choices: Choices):
             pj = press[j]
             ix, iy, iz = cell_coords(cell[j], g)
             x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
+            xa1, xb1, xs1, xa2, xb2, xs2, ya1, yb1, ys1, ya2, yb2, ys2 = wrap_windows(ix, iy, reach, g, px, py)
             fx_ = 0.0
             fy_ = 0.0
             fz_ = 0.0
             for side in range(2):
                 cs = fcs if side == 0 else bcs
                 for cz in range(z_lo, z_hi + 1):
-                    for cy in range(y_lo, y_hi + 1):
-                        i0, i1 = cell_row_range(cs, cz, cy, x_lo, x_hi, g)
-                        for ii in range(i0, i1):
-                            i = nb.uint64(ii)
-                            if side == 1 and fobj[i] == body:
-                                continue
-                            # r_i - r_j: the fluid particle's view, as in the pair loop
-                            dx = pos[i, 0] - xj
-                            dy = pos[i, 1] - yj if three_d else 0.0
-                            dz = pos[i, 2] - zj
-                            r2 = dx * dx + dy * dy + dz * dz
-                            if r2 >= C.four_h2:
-                                continue
-                            f = kernel_f(r2, C.h, C.kg)
-                            gx = f * dx
-                            gy = f * dy
-                            gz = f * dz
-                            rhoi = rho[i]
-                            if side == 0:
-                                ux = vel[i, 0] - uj
-                                uy = vel[i, 1] - vj if three_d else 0.0
-                                uz = vel[i, 2] - wj
-                                prs = C.massb * (press[i] + pj) / (rhoi * rhoj)
-                                vx, vy, vz = visc(dx, dy, dz, ux, uy, uz, r2, gx, gy, gz, rhoi, rhoj, C.massb,
-                                                  C.visco_bound, C)
-                                ax = vx - prs * gx
-                                ay = vy - prs * gy
-                                az = vz - prs * gz
-                                if sps:
-                                    ax += C.massb * (tau[i, 0] * gx + tau[i, 1] * gy + tau[i, 2] * gz)
-                                    ay += C.massb * (tau[i, 1] * gx + tau[i, 3] * gy + tau[i, 4] * gz)
-                                    az += C.massb * (tau[i, 2] * gx + tau[i, 4] * gy + tau[i, 5] * gz)
-                                fx_ -= C.massf * ax
-                                fy_ -= C.massf * ay
-                                fz_ -= C.massf * az
-                            else:
-                                # on j from boundary k = i: -m_j m_k (p_j + p_k)/(rho_j rho_k) grad_j W, and
-                                # grad_j W = -(f dx, f dy, f dz) with dx = r_k - r_j
-                                s = C.massb * C.massb * (pj + press[i]) / (rhoj * rhoi)
-                                fx_ += s * gx
-                                fy_ += s * gy
-                                fz_ += s * gz
+                    for wy in range(nwy):
+                        ya, yb, sy = pick_window(wy, y_lo, y_hi, ya1, yb1, ys1, ya2, yb2, ys2)
+                        for cy in range(ya, yb + 1):
+                            for wx in range(nwx):
+                                xa, xb, sx = pick_window(wx, x_lo, x_hi, xa1, xb1, xs1, xa2, xb2, xs2)
+                                i0, i1 = cell_row_range(cs, cz, cy, xa, xb, g)
+                                for ii in range(i0, i1):
+                                    i = nb.uint64(ii)
+                                    if side == 1 and fobj[i] == body:
+                                        continue
+                                    fx, fy, fz = pair_force(i, side, xj + sx, yj + sy, zj, uj, vj, wj, rhoj, pj,
+                                                            pos, vel, rho, press, tau, C)
+                                    fx_ += fx
+                                    fy_ += fy
+                                    fz_ += fz
             force[j, 0] = fx_
             force[j, 1] = fy_
             force[j, 2] = fz_
