@@ -144,3 +144,39 @@ def test_a_resumed_floating_run_continues_bit_for_bit(tmp_path, sph_main):
     np.testing.assert_array_equal(ra, rb)
     pa, pb = read_particles(a / "data" / "Part_0003.h5"), read_particles(b / "data" / "Part_0003.h5")
     np.testing.assert_array_equal(pa.pos, pb.pos)
+
+
+def _with_initials(tmp_path, initials_xml):
+    text = template("floating_box").read_text()
+    src = tmp_path / "In_Def.xml"
+    src.write_text(text.replace("<floatings>", f"<initials>{initials_xml}</initials>\n        <floatings>", 1))
+    return src
+
+
+def test_initials_set_velocities_and_random_displacements(tmp_path, sph_main):
+    src = _with_initials(tmp_path, '<velocity mkfluid="0" x="0.3" y="0.2" z="-0.1" />'
+                                   '<moverandom mkfluid="0" randomseed="7" dpxyz="0.001" />')
+    base = prepare("floating_box", tmp_path, "base", dp=DP)
+    code, _, err = sph_main("gencase", src, tmp_path / "out")
+    assert code == 0, err
+    a, b = read_particles(base / "CaseFloatingBox.h5"), read_particles(tmp_path / "out" / "In.h5")
+    fluid = a.type == 3
+    np.testing.assert_array_equal(b.vel[fluid], np.tile(np.float32([0.3, 0.0, -0.1]), (fluid.sum(), 1)))  # 2D: no y
+    assert np.all(b.vel[~fluid] == 0)
+    d = b.pos - a.pos
+    assert np.all(d[~fluid] == 0) and np.all(d[:, 1] == 0)
+    assert 0.0009 < np.abs(d[fluid][:, [0, 2]]).max() <= 0.001                # uniform in [-dpxyz, dpxyz]
+    assert abs(d[fluid][:, 0].mean()) < 1e-4                                  # zero mean (1169 samples)
+    code, _, _ = sph_main("gencase", src, tmp_path / "again")
+    np.testing.assert_array_equal(read_particles(tmp_path / "again" / "In.h5").pos, b.pos)   # the seed fixes it
+
+
+@pytest.mark.parametrize("xml, cls, words", [
+    ('<velwave mkfluid="0" />', NotSupportedError, "<initials><velwave> is not supported yet"),
+    ('<velocity mkfluid="3" x="1" y="0" z="0" />', CaseError, "draws no particles of mkfluid 3"),
+    ('<moverandom mkbound="0" dpxyz="0.001" />', CaseError, "moves fluid particles only"),
+])
+def test_initials_mistakes(tmp_path, sph_main, xml, cls, words):
+    src = _with_initials(tmp_path, xml)
+    code, _, err = sph_main("gencase", src, tmp_path / "out")
+    assert code == 2 and words in err, err
