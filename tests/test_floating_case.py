@@ -180,3 +180,30 @@ def test_initials_mistakes(tmp_path, sph_main, xml, cls, words):
     src = _with_initials(tmp_path, xml)
     code, _, err = sph_main("gencase", src, tmp_path / "out")
     assert code == 2 and words in err, err
+
+
+def test_a_heavy_body_sinks_and_comes_to_rest_on_the_bottom(tmp_path, sph_main):
+    # an extreme case: relative weight 2, released at mid-depth. RigidAlgorithm 1's contact (the SPH pressure of
+    # the walls, and the body's density raised by their continuity term) must stop it above the bed: no floating
+    # particle reaches the wall's top row, it comes to rest, and nothing blows up or is lost
+    text = template("floating_box").read_text().replace('relativeweight="0.5"', 'relativeweight="2.0"')
+    text = text.replace('<point x="0.5" y="-1" z="0.4" />', '<point x="0.5" y="-1" z="0.2" />')
+    dp = 0.04                                                            # coarse: the CI budget
+    text = text.replace('<definition dp="0.02">', f'<definition dp="{dp}">')
+    src = tmp_path / "Sink_Def.xml"
+    src.write_text(text)
+    out = tmp_path / "out"
+    assert sph_main("gencase", src, out)[0] == 0
+    code, _, err = sph_main("run", out, "--quiet", "--tmax", "1.2")
+    assert code == 0, err
+    rows = _floating_rows(out)
+    t, zc, wz, fz = rows[:, 1], rows[:, 5], rows[:, 8], rows[:, 14]
+    body = load_resolved_case(out).floatings[0]
+    assert zc[-1] < 0.2                                                  # it sank (from 0.25)
+    assert np.abs(wz[t >= 1.0]).max() < 0.02                             # and rests
+    weight = body.massbody * 9.81
+    assert abs(fz[-1] - weight) < 0.05 * weight                          # held: buoyancy + contact = weight
+    last = read_particles(sorted((out / "data").glob("Part_*.h5"))[-1])
+    floating = last.type == 2
+    assert last.pos[floating, 2].min() > 0.5 * dp                        # above the wall's top row (z = 0)
+    assert last.pos.shape[0] == read_particles(out / "Sink.h5").pos.shape[0]

@@ -128,9 +128,10 @@ class Backend:
         in [table[k, 0], table[k, 1]) (:mod:`solver.features.accinput`)."""
         raise NotImplementedError
 
-    def floating_forces(self, pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force):
+    def floating_forces(self, pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force, ar):
         """Floating bodies: the force of the fluid and of the other boundaries on each floating particle (rows
-        with ``fobj >= 0``) (:mod:`solver.features.floating`)."""
+        with ``fobj >= 0``), and the other boundaries' continuity term added to its ``ar``
+        (:mod:`solver.features.floating`)."""
         raise NotImplementedError
 
     def floating_sums(self, pos, force, fobj, nbound, centre, out):

@@ -10,7 +10,8 @@ particle j of the body the force f_j of its neighbours (:func:`solver.backends.c
 
 a_i(j) being the pair loop's term of the fluid particle i from j (pressure, viscosity, SPS stress): the reaction of
 the fluid, so fluid and body exchange momentum exactly; the second sum is DualSPHysics's RigidAlgorithm 1
-(contact with walls and other bodies through the SPH pressure). Then
+(contact with walls and other bodies through the SPH pressure: the floating particles' densities also take the
+continuity term of those neighbours, so a body closing on a wall raises its pressure). Then
 
     dV_b/dt = F_b / M_b + g,   F_b = sum_j f_j,
     dw_b/dt = I_w^-1 T_b,      T_b = sum_j (r_j - R_b) x f_j,   I_w = Q_b I_b Q_b^T
@@ -82,7 +83,9 @@ def rodrigues(theta) -> np.ndarray:
 
 class FloatingBodies(Feature):
     name = "floating"
-    order = 11          # after the prescribed motions (10), before the boundary model reads positions
+    # after the prescribed motions (10) and DBC (20: its fluid continuity, to which the contact term is added), before
+    # SPS (30: the pair loop's stress must still be the one the forces are the reaction of)
+    order = 25
     inputs = ()
     arrays = (ArraySpec("float_body", dtype=np.int64, block="bound", restart="id"),
               ArraySpec("float_pos0", (3,), block="bound", restart="id"),
@@ -146,7 +149,7 @@ class FloatingBodies(Feature):
         a = sim.arrays
         sim.backend.floating_forces(sim.pos, sim.vel, sim.rho, sim.press, sim.cell, sim.nbound, a["float_body"],
                                     sim.fcs, sim.bcs, sim.g, sim.C, sim.arrays.get("tau", np.empty((0, 6))),
-                                    a["float_force"])
+                                    a["float_force"], sim.ar)
         sim.backend.floating_sums(sim.pos, a["float_force"], a["float_body"], sim.nbound, self.centre, self.sums)
         self.acc[:, 0:3] = self.sums[:, 0:3] / self.mass[:, None] + self.gravity
         for k in range(len(self.bodies)):

@@ -79,11 +79,11 @@ class CpuBackend(Backend):
             self._mdbc = build_mdbc(self.choices)
         self._mdbc(pos, vel, rho, normal, bdist, bound_obj, nbound, fcs, g, C, det_limit, sum_limit, rhomax, code)
 
-    def floating_forces(self, pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force):
+    def floating_forces(self, pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force, ar):
         if self._floating is None:                   # built for scenes with floating bodies only
             from .floating import build_floating_forces
             self._floating = build_floating_forces(self.choices)
-        self._floating(pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force)
+        self._floating(pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force, ar)
 
     def floating_sums(self, pos, force, fobj, nbound, centre, out):
         from .floating import body_sums
