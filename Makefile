@@ -32,6 +32,7 @@ validate:
 	sph validate hydrostatic $(SWEEP) --out validation
 	sph validate waves --check hl $(SWEEP) --out validation
 	sph validate stiff --out validation
+	sph validate floating --out validation
 
 bench:
 	sph bench

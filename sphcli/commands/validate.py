@@ -29,7 +29,7 @@ def _table(rows, cols):
 
 @click.group("validate")
 def validate_cmd():
-    """Validation cases: dam break (front vs experiments), hydrostatic tank, stiff/extreme settings."""
+    """Validation cases: dam break (front vs experiments), hydrostatic tank, floating box, stiff/extreme settings."""
 
 
 @validate_cmd.command("dambreak")
@@ -102,6 +102,35 @@ def hydrostatic_cmd(dps, outdir, threads, sweep, workers, scheduler):
                                                "max_press_err", "vmax_over_sqrtgH", "excluded"])
     hydrostatic.plot(rows, out / "hydrostatic.png")
     click.echo(f"wrote {out / 'hydrostatic.csv'} and {out / 'hydrostatic.png'}")
+
+
+@validate_cmd.command("floating")
+@click.option("--dp", "dps", multiple=True, type=float, help="particle spacings (default 0.04 0.02 0.01)")
+@click.option("--relativeweight", "relws", multiple=True, type=float, help="the box's relative weights "
+              "(default 0.5 0.75)")
+@click.option("--tmax", type=float, default=2.0, show_default=True)
+@click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
+@click.option("--threads", type=int)
+def floating_cmd(dps, relws, tmax, outdir, threads):
+    """A floating box settling at Archimedes' draft (cases/floating_box): equilibrium error against run time."""
+    from sphcli.validation import floating
+    out = Path(outdir)
+    rows = []
+    for relw in relws or (0.5, 0.75):
+        for dp in dps or (0.04, 0.02, 0.01):
+            click.echo(f"floating box dp {dp:g}, relative weight {relw:g} ...", err=True)
+            rows.append(floating.run_case(dp, relw, out / "runs", threads=threads, tmax=tmax))
+    cols = [("rw", "relativeweight", 5, "{:g}".format), ("dp", "dp", 6, "{:g}".format),
+            ("particles", "particles", 9, str), ("steps", "steps", 7, str), ("wall[s]", "wall_s", 8, "{:.1f}".format),
+            ("z_sph", "z_sph", 8, "{:.4f}".format), ("z_Arch", "z_archimedes", 8, "{:.4f}".format),
+            ("err/(H+dp)[%]", "err_over_height", 13, lambda v: f"{100 * v:.1f}"),
+            ("offset/dp", "offset_over_dp", 9, "{:.2f}".format), ("excl", "excluded", 5, str)]
+    click.echo(_table(rows, cols))
+    _write_csv(rows, out / "floating.csv", ["relativeweight", "dp", "particles", "steps", "wall_s", "Mpsteps_per_s",
+                                            "z_sph", "z_archimedes", "err_over_height", "offset_over_dp",
+                                            "excluded"])
+    floating.plot(rows, out / "floating.png")
+    click.echo(f"wrote {out / 'floating.csv'} and {out / 'floating.png'}")
 
 
 @validate_cmd.command("stiff")

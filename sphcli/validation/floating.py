@@ -1,0 +1,86 @@
+"""The floating box (``cases/floating_box``): a 2D box released at the still-water line settles where its weight is
+the buoyancy (Archimedes), for several relative weights and dp.
+
+The body is N particles of volume dp^2 each, so its particle box is (W + dp) x (H + dp) (H the height of its
+particle rows, from the first part) and its draft at equilibrium is d = relativeweight (H + dp); its centre then
+sits at z_s - d + (H + dp)/2, z_s the still-water
+level far from the body (the top fluid particle + dp/2, averaged over the columns more than 0.3 m from the body at
+the last part). The SPH centre is the mean over the last heave period (t >= TimeMax - 0.95 s; the heave period of
+this box is about 0.95 s). Error: |z_sph - z_archimedes| / (H + dp), reported with the wall time of each run.
+DBC's fluid-boundary gap (about dp/2 under the body) lifts the body by a fraction of dp, so the error should fall
+about as dp.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sphcli.io.partio import TYPE_FLOATING, TYPE_FLUID, list_parts, read_particles
+from sphcli.run.runner import Run
+from sphcli.validation.cases import prepare
+
+X_BODY = 0.6            # its centre line [m]
+PERIOD = 0.95           # its heave period (measured at dp 0.02) [s]
+
+
+def still_water_level(part_path, dp: float) -> float:
+    p = read_particles(part_path)
+    fluid = p.type == TYPE_FLUID
+    x, z = p.pos[fluid, 0], p.pos[fluid, 2]
+    far = np.abs(x - X_BODY) > 0.3
+    cols = np.round(x[far] / dp).astype(int)
+    return float(np.mean([z[far][cols == c].max() for c in np.unique(cols)]) + 0.5 * dp)
+
+
+def run_case(dp: float, relw: float, workdir: Path, threads=None, tmax=2.0, progress=False,
+             log=lambda *a: None) -> dict:
+    def weight(root):
+        root.find("casedef/floatings/floating").set("relativeweight", f"{relw:g}")
+    out = prepare("floating_box", workdir, f"floating_dp{dp:g}_rw{relw:g}", dp=dp,
+                  parameters={"TimeMax": tmax, "TimeOut": 0.05}, xml_edit=weight)
+    run = Run(out, threads=threads, progress=progress, log=log)
+    t0 = time.perf_counter()
+    summary = run.run()
+    wall = time.perf_counter() - t0
+    rows = np.array([[float(v) for v in r.split(";")]
+                     for r in (out / "data" / "FloatingMotion.csv").read_text().splitlines()[1:]])
+    t, zc = rows[:, 1], rows[:, 5]
+    z_sph = float(zc[t >= tmax - PERIOD].mean())
+    level = still_water_level(list_parts(out)[-1][1], dp)
+    first = read_particles(list_parts(out)[0][1])
+    zb = first.pos[first.type == TYPE_FLOATING, 2]
+    height = float(zb.max() - zb.min()) + dp        # the particle box: (rows - 1) dp + dp (H + dp when H/dp is whole)
+    z_exact = level - relw * height + 0.5 * height
+    return {"case": "floating_box", "dp": dp, "relativeweight": relw, "particles": run.sim.ntotal,
+            "steps": summary["steps"], "wall_s": wall, "Mpsteps_per_s": summary["particle_steps_per_s"] / 1e6,
+            "z_sph": z_sph, "z_archimedes": z_exact, "err_over_height": abs(z_sph - z_exact) / height,
+            "offset_over_dp": (z_sph - z_exact) / dp, "excluded": run.sim.ntotal - run.sim.n,
+            "outdir": str(out), "series": (t, zc)}
+
+
+def plot(rows, png: Path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for r in rows:
+        t, zc = r["series"]
+        a1.plot(t, zc - r["z_archimedes"], label=f"dp {r['dp']:g}, rw {r['relativeweight']:g}")
+    a1.axhline(0.0, color="k", lw=0.8)
+    a1.set_xlabel("t [s]")
+    a1.set_ylabel("centre - Archimedes' equilibrium [m]")
+    a1.legend(fontsize=7)
+    for relw in sorted({r["relativeweight"] for r in rows}):
+        sel = [r for r in rows if r["relativeweight"] == relw]
+        a2.loglog([r["wall_s"] for r in sel], [r["err_over_height"] for r in sel], "o-", label=f"rw {relw:g}")
+        for r in sel:
+            a2.annotate(f"dp {r['dp']:g}", (r["wall_s"], r["err_over_height"]), fontsize=7)
+    a2.set_xlabel("wall time [s]")
+    a2.set_ylabel("|z - z_Archimedes| / (H + dp)")
+    a2.legend(fontsize=8)
+    a2.set_title("floating box: equilibrium error against run time")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
