@@ -124,3 +124,37 @@ def test_fluid_and_body_exchange_momentum_exactly():
     assert f.vel[0, 0] > 0.02                   # the body was pushed (the fluid reached it)
     assert f.omega[0, 1] != 0.0                 # off-centre impact: it turns too
     assert np.abs(p1 - p0).max() < 1e-9 * abs(p0[0])
+
+
+@pytest.mark.parametrize("step, tol", [("symplectic", 1e-6), ("verlet", 2e-3)])
+def test_a_tumbling_body_keeps_its_angular_momentum_and_energy(step, tol):
+    # torque-free rotation of an asymmetric body (I = diag(1, 2, 3)) off its principal axes: Euler's equations in
+    # the world frame (with the gyroscopic term w x I w) keep L = I_w w and the energy w . I_w w, while w itself
+    # tumbles. Without the gyroscopic term w would stay constant and L would turn with the body.
+    from types import SimpleNamespace as NS
+    from solver.features.floating import FloatingBodies
+    inertia = np.diag([1.0, 2.0, 3.0])
+    body = FloatingBody(mk=1, id_begin=0, id_end=10, mass=1.0, centre=(0.0, 0.0, 0.0),
+                        inertia=tuple(inertia.ravel()), omega=(1.0, 0.2, 0.5))
+    sim = NS(ch=NS(dim=3, step=step), cfg=NS(ftpause=0.0, gravity=(0.0, 0.0, 0.0)), time=0.0)
+    f = FloatingBodies(sim, [body])
+    w0 = f.omega[0].copy()
+    L0, E0 = inertia @ w0, w0 @ inertia @ w0
+    dt = 1e-3
+    for _ in range(5000):
+        if step == "symplectic":
+            f.begin_step()
+            f.update_accelerations()
+            f.after_update(sim, "predictor", dt, False)
+            f.update_accelerations()
+            f.after_update(sim, "corrector", dt, False)
+        else:
+            f.update_accelerations()
+            f.after_update(sim, "verlet", dt, False)
+        sim.time += dt
+    iw = f._world_inertia(0)
+    w = f.omega[0]
+    assert np.abs(w - w0).max() > 0.3                            # it tumbles
+    assert np.abs(iw @ w - L0).max() < tol * np.linalg.norm(L0)
+    assert abs(w @ iw @ w - E0) < tol * E0
+    np.testing.assert_allclose(f.rot[0] @ f.rot[0].T, np.eye(3), atol=1e-12)   # still a rotation

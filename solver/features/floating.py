@@ -14,9 +14,10 @@ the fluid, so fluid and body exchange momentum exactly; the second sum is DualSP
 continuity term of those neighbours, so a body closing on a wall raises its pressure). Then
 
     dV_b/dt = F_b / M_b + g,   F_b = sum_j f_j,
-    dw_b/dt = I_w^-1 T_b,      T_b = sum_j (r_j - R_b) x f_j,   I_w = Q_b I_b Q_b^T
+    dw_b/dt = I_w^-1 (T_b - w_b x I_w w_b),   T_b = sum_j (r_j - R_b) x f_j,   I_w = Q_b I_b Q_b^T
 
-(Q_b the body's rotation since the start; the gyroscopic term w x I w is neglected, as in DualSPHysics), integrated
+(Q_b the body's rotation since the start; Euler's equations in the world frame. DualSPHysics leaves out the
+gyroscopic term w x I w; with it a body spinning freely keeps its angular momentum; in 2D it is zero), integrated
 with the fluid's scheme: symplectic, V^{n+1/2} = V^n + a^n dt/2, R^{n+1/2} = R^n + V^n dt/2 then V^{n+1} = V^n +
 a^{n+1/2} dt, R^{n+1} = R^n + (V^n + V^{n+1}) dt/2 (w and Q alike, Q advanced by the rotation of angle
 |w| dt about w, Rodrigues); Verlet: V^{n+1} = V^n + a^n dt, R^{n+1} = R^n + V^n dt + a^n dt^2/2. Before each
@@ -142,8 +143,12 @@ class FloatingBodies(Feature):
     # ------------------------------------------------------------------ hooks
     def before_interaction(self, sim, t: float, step_start: bool):
         if step_start and sim.ch.step == "symplectic":
-            self._start = (self.centre.copy(), self.vel.copy(), self.omega.copy(), self.rot.copy())
+            self.begin_step()
         self._place(sim)
+
+    def begin_step(self):
+        """Symplectic: keep the bodies' state at the step start (the corrector advances from it)."""
+        self._start = (self.centre.copy(), self.vel.copy(), self.omega.copy(), self.rot.copy())
 
     def after_interaction(self, sim):
         a = sim.arrays
@@ -151,15 +156,19 @@ class FloatingBodies(Feature):
                                     sim.fcs, sim.bcs, sim.g, sim.C, sim.arrays.get("tau", np.empty((0, 6))),
                                     a["float_force"], sim.ar)
         sim.backend.floating_sums(sim.pos, a["float_force"], a["float_body"], sim.nbound, self.centre, self.sums)
+        self.update_accelerations()
+
+    def update_accelerations(self):
+        """``acc`` from ``sums``: F/M + g, and I_w^-1 (T - w x I_w w) (Euler's equations in the world frame)."""
         self.acc[:, 0:3] = self.sums[:, 0:3] / self.mass[:, None] + self.gravity
         for k in range(len(self.bodies)):
             torque = self.sums[k, 3:6].copy()
+            inertia = self._world_inertia(k)
             if self.two_d:
-                torque[0] = torque[2] = 0.0
-                iyy = self._world_inertia(k)[1, 1]
-                self.acc[k, 3:6] = (0.0, torque[1] / iyy, 0.0)
+                self.acc[k, 3:6] = (0.0, torque[1] / inertia[1, 1], 0.0)
             else:
-                self.acc[k, 3:6] = np.linalg.solve(self._world_inertia(k), torque)
+                w = self.omega[k]
+                self.acc[k, 3:6] = np.linalg.solve(inertia, torque - np.cross(w, inertia @ w))
         if self.two_d:
             self.acc[:, 1] = 0.0
 
