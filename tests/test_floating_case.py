@@ -128,6 +128,10 @@ def test_the_floating_box_settles_at_archimedes_draft(tmp_path, sph_main):
     z_mean = zc[settled].mean()
     # relative weight 0.5: the centre of the (H + dp) high particle box is at the water line
     assert abs(z_mean - surface) < DP, (z_mean, surface)
+    # the sweep's metric (sph validate floating) scores the same run the same way
+    from sphcli.sweep.metrics import compute
+    err = compute(["floating_equilibrium_err"], out)["floating_equilibrium_err"]
+    assert err == pytest.approx(abs(zc[t >= t[-1] - 0.95].mean() - surface) / (0.1 + DP), rel=1e-9)
     assert np.abs(wz[t >= 1.0]).max() < 0.6 * np.abs(wz[t < 1.0]).max()  # the heave decays
     assert np.abs(rows[:, 3] - 0.6).max() < 1e-9                         # symmetric: no drift, no roll
     assert np.abs(rows[:, 10]).max() < 1e-9

@@ -111,10 +111,19 @@ def hydrostatic_cmd(dps, outdir, threads, sweep, workers, scheduler):
 @click.option("--tmax", type=float, default=2.0, show_default=True)
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-def floating_cmd(dps, relws, tmax, outdir, threads):
+@click.option("--sweep", is_flag=True, help="run the dp list as a sweep at relative weight 0.5 (sph sweep: dask "
+              "workers, OUT/sweep_floating/sweep.csv and sweep_pareto.png)")
+@click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
+@click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
+def floating_cmd(dps, relws, tmax, outdir, threads, sweep, workers, scheduler):
     """A floating box settling at Archimedes' draft (cases/floating_box): equilibrium error against run time."""
     from sphcli.validation import floating
     out = Path(outdir)
+    if sweep:
+        from sphcli.sweep.validation import floating_sweep
+        floating_sweep(dps or (0.04, 0.02, 0.01), out, threads=threads, scheduler=scheduler, workers=workers,
+                       log=click.echo)
+        return
     rows = []
     for relw in relws or (0.5, 0.75):
         for dp in dps or (0.04, 0.02, 0.01):

@@ -57,6 +57,12 @@ def _piston(run_dir: Path) -> dict:
     return {"piston_H_err": abs(r["H_err"]), "piston_L_err": abs(r["L_err"])}
 
 
+def _floating(run_dir: Path) -> dict:
+    """The floating box's equilibrium against Archimedes (``sph validate floating``)."""
+    from sphcli.validation import floating
+    return {"floating_equilibrium_err": floating.equilibrium(run_dir)["err_over_height"]}
+
+
 @dataclass(frozen=True)
 class Metric:
     family: Callable[[Path], dict] | None
@@ -74,6 +80,8 @@ METRICS: dict[str, Metric] = {
     "hydrostatic_vmax": Metric(_hydrostatic, "hydrostatic tank, largest fluid speed / sqrt(g H), last part"),
     "piston_H_err": Metric(_piston, "piston flume, |H / H_target - 1| of the incident wave (in-run SWL gauges)"),
     "piston_L_err": Metric(_piston, "piston flume, |L / L_linear - 1| of the incident wave (in-run SWL gauges)"),
+    "floating_equilibrium_err": Metric(_floating, "floating box, |z - z_Archimedes| / (H + dp) of the body's centre "
+                                       "over its last heave period (cases/floating_box)"),
     "ciem_Ev": Metric(None, "cross-run: Altomare et al. (2023) App. B E_v = int |V - V_ref| dx / int |V_ref| dx, V(x) "
                       "the vertical mean of the time-averaged u at the in-run velocity gauges (CIEM: x 49-64 m, "
                       "below the trough), V_ref the sweep's reference run (finest dp or `reference`), not "

@@ -6,7 +6,8 @@ The spec (``OUT/sweep_<name>.toml``, kept, so ``sph sweep OUT/sweep_<name>.toml`
 validation's ``run_case`` sets. Dam break: the dp, TimeMax (T = 2.5 in the experiments' time, plus 0.01 s), TimeOut
 0.01 s, the step algorithm, and no in-run gauges (``drop = ["execution/special"]``). Hydrostatic tank: the dp,
 TimeMax 2 s, TimeOut 0.1 s. Piston flume (``sph validate waves --check hl --sweep``): the dp, TimeMax 9.5 s,
-TimeOut 0.5 s, the template's wave.
+TimeOut 0.5 s, the template's wave. Floating box (``sph validate floating --sweep``): the dp, TimeMax 2 s, TimeOut
+0.05 s, relative weight 0.5.
 """
 from __future__ import annotations
 
@@ -52,6 +53,25 @@ def waves_spec_text(dps, threads: int = 1, tmax: float = 9.5) -> str:
             f'out = "sweep_waves"\n\n'
             f'[set]\nTimeMax = {float(tmax)!r}\nTimeOut = 0.5\n\n'
             f'[grid]\ndp = [{", ".join(repr(float(d)) for d in dps)}]\n')
+
+
+def floating_spec_text(dps, threads: int = 1, tmax: float = 2.0) -> str:
+    """The floating box (``sph validate floating``) at the template's relative weight (0.5): TimeMax 2 s, TimeOut
+    0.05 s, scored by its equilibrium error."""
+    from sphcli.validation.cases import template
+    return (f'# written by `sph validate floating --sweep`: the floating box\'s equilibrium as a sweep\n'
+            f'case = "{template("floating_box").as_posix()}"\n'
+            f'metrics = ["floating_equilibrium_err"]\n'
+            f'threads = {int(threads)}\n'
+            f'out = "sweep_floating"\n\n'
+            f'[set]\nTimeMax = {float(tmax)!r}\nTimeOut = 0.05\n\n'
+            f'[grid]\ndp = [{", ".join(repr(float(d)) for d in dps)}]\n')
+
+
+def floating_sweep(dps, outdir, *, threads=None, scheduler=None, workers=None, progress=True, log=print) -> dict:
+    """The same for the floating box (reports in ``outdir/sweep_floating/``)."""
+    return _run_spec(Path(outdir) / "sweep_floating.toml", floating_spec_text(dps, threads or 1), scheduler,
+                     workers, progress, log)
 
 
 def waves_sweep(dps, outdir, *, threads=None, scheduler=None, workers=None, progress=True, log=print) -> dict:

@@ -34,6 +34,32 @@ def still_water_level(part_path, dp: float) -> float:
     return float(np.mean([z[far][cols == c].max() for c in np.unique(cols)]) + 0.5 * dp)
 
 
+def equilibrium(run_dir) -> dict:
+    """The equilibrium check of a finished floating-box run: z_sph (the centre's mean over the last heave period),
+    z_archimedes, err_over_height and offset_over_dp (module docstring); the relative weight is the body's mass
+    over rhop0 N dp^2."""
+    from sphcli.casedef import load_resolved_case
+    out = Path(run_dir)
+    case = load_resolved_case(out)
+    (body,) = case.floatings
+    dp, rhop0 = float(case.constants["dp"]), float(case.constants["rhop0"])
+    dim = 2 if case.constants["data2d"] else 3
+    relw = body.massbody / (rhop0 * body.count * dp ** dim)
+    rows = np.array([[float(v) for v in r.split(";")]
+                     for r in (out / "data" / "FloatingMotion.csv").read_text().splitlines()[1:]])
+    t, zc = rows[:, 1], rows[:, 5]
+    z_sph = float(zc[t >= t[-1] - PERIOD].mean())
+    parts = list_parts(out)
+    level = still_water_level(parts[-1][1], dp)
+    first = read_particles(parts[0][1])
+    zb = first.pos[first.type == TYPE_FLOATING, 2]
+    height = float(zb.max() - zb.min()) + dp        # the particle box: (rows - 1) dp + dp (H + dp when H/dp is whole)
+    z_exact = level - relw * height + 0.5 * height
+    return {"relativeweight": relw, "z_sph": z_sph, "z_archimedes": z_exact,
+            "err_over_height": abs(z_sph - z_exact) / height, "offset_over_dp": (z_sph - z_exact) / dp,
+            "series": (t, zc)}
+
+
 def run_case(dp: float, relw: float, workdir: Path, threads=None, tmax=2.0, progress=False,
              log=lambda *a: None) -> dict:
     def weight(root):
@@ -44,20 +70,9 @@ def run_case(dp: float, relw: float, workdir: Path, threads=None, tmax=2.0, prog
     t0 = time.perf_counter()
     summary = run.run()
     wall = time.perf_counter() - t0
-    rows = np.array([[float(v) for v in r.split(";")]
-                     for r in (out / "data" / "FloatingMotion.csv").read_text().splitlines()[1:]])
-    t, zc = rows[:, 1], rows[:, 5]
-    z_sph = float(zc[t >= tmax - PERIOD].mean())
-    level = still_water_level(list_parts(out)[-1][1], dp)
-    first = read_particles(list_parts(out)[0][1])
-    zb = first.pos[first.type == TYPE_FLOATING, 2]
-    height = float(zb.max() - zb.min()) + dp        # the particle box: (rows - 1) dp + dp (H + dp when H/dp is whole)
-    z_exact = level - relw * height + 0.5 * height
-    return {"case": "floating_box", "dp": dp, "relativeweight": relw, "particles": run.sim.ntotal,
-            "steps": summary["steps"], "wall_s": wall, "Mpsteps_per_s": summary["particle_steps_per_s"] / 1e6,
-            "z_sph": z_sph, "z_archimedes": z_exact, "err_over_height": abs(z_sph - z_exact) / height,
-            "offset_over_dp": (z_sph - z_exact) / dp, "excluded": run.sim.ntotal - run.sim.n,
-            "outdir": str(out), "series": (t, zc)}
+    return {"case": "floating_box", "dp": dp, "particles": run.sim.ntotal, "steps": summary["steps"],
+            "wall_s": wall, "Mpsteps_per_s": summary["particle_steps_per_s"] / 1e6,
+            "excluded": run.sim.ntotal - run.sim.n, "outdir": str(out), **equilibrium(out)}
 
 
 def plot(rows, png: Path):
