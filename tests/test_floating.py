@@ -22,12 +22,12 @@ DP = 0.05
 RHO0 = 1000.0
 
 
-def _cfg(step, bodies, gravity=(0.0, 0.0, -9.81), ftpause=0.0):
+def _cfg(step, bodies, gravity=(0.0, 0.0, -9.81), ftpause=0.0, boundary="dbc"):
     h = 1.3 * np.sqrt(2) * DP
     c0 = 20.0
     b = c0 ** 2 * RHO0 / 7
     # the damping tests' choice set (Fourtakas DDT): no extra pair-loop compilation in the suite
-    return SolverConfig(choices=Choices(dim=2, step=step, ddt="fourtakas"), dp=DP, h=h, c0=c0, rhop0=RHO0,
+    return SolverConfig(choices=Choices(dim=2, step=step, ddt="fourtakas", boundary=boundary), dp=DP, h=h, c0=c0, rhop0=RHO0,
                         gamma=7.0, b=b, gravity=gravity, massfluid=RHO0 * DP ** 2, massbound=RHO0 * DP ** 2,
                         domain_min=(-2.0, 0.0, -2.0), domain_max=(4.0, 0.0, 4.0), floatings=tuple(bodies),
                         ftpause=ftpause)
@@ -47,14 +47,21 @@ def _body_of(pts, id_begin, mass, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0
                         inertia=tuple(inertia.ravel()), velocity=velocity, omega=omega)
 
 
-def _scene(step, body_pts, fluid_pts, mass, gravity=(0.0, 0.0, -9.81), fluid_vel=(0.0, 0.0, 0.0), **body_kw):
+def _scene(step, body_pts, fluid_pts, mass, gravity=(0.0, 0.0, -9.81), fluid_vel=(0.0, 0.0, 0.0), normals=None,
+           **body_kw):
     pos = np.vstack([body_pts, fluid_pts])
     nb_ = len(body_pts)
     is_bound = np.arange(len(pos)) < nb_
     vel = np.zeros_like(pos)
     vel[nb_:] = fluid_vel
     body = _body_of(body_pts, 0, mass, **body_kw)
-    sim = Simulation(_cfg(step, [body], gravity), pos, vel, np.full(len(pos), RHO0), np.arange(len(pos)), is_bound)
+    extra = {}
+    if normals is not None:           # mDBC: per-particle normals and interface distances (fluid rows ignored)
+        n = np.zeros_like(pos)
+        n[:nb_] = normals
+        extra = {"normals": n, "bdist": np.full(len(pos), 0.5 * DP)}
+    sim = Simulation(_cfg(step, [body], gravity, boundary="mdbc" if normals is not None else "dbc"), pos, vel,
+                     np.full(len(pos), RHO0), np.arange(len(pos)), is_bound, **extra)
     return sim, body
 
 
@@ -85,12 +92,18 @@ def test_a_body_in_air_falls_at_g_and_stays_rigid(step):
     np.testing.assert_allclose(sim.vel[rows, 2], -9.81 * t, atol=1e-9)
 
 
-@pytest.mark.parametrize("step", ["verlet", "symplectic"])
-def test_a_spinning_body_turns_at_its_angular_velocity(step):
+@pytest.mark.parametrize("step, boundary", [("verlet", "dbc"), ("symplectic", "dbc"), ("symplectic", "mdbc")])
+def test_a_spinning_body_turns_at_its_angular_velocity(step, boundary):
     body_pts = _box(0.0, 2.0, 5, 2)
     fluid_pts = _box(2.5, -1.0, 6, 4)
     w = 3.0                                     # rad/s about y (the 2D rotation axis)
-    sim, body = _scene(step, body_pts, fluid_pts, mass=2.0, gravity=(0.0, 0.0, 0.0), omega=(0.0, w, 0.0))
+    c0 = body_pts.mean(axis=0)
+    normals0 = None
+    if boundary == "mdbc":                      # outward unit normals of the box's particles (any field will do)
+        r = body_pts - c0
+        normals0 = r / np.linalg.norm(r, axis=1)[:, None]
+    sim, body = _scene(step, body_pts, fluid_pts, mass=2.0, gravity=(0.0, 0.0, 0.0), omega=(0.0, w, 0.0),
+                       normals=normals0)
     t = 0.0
     for _ in range(60):
         t += sim.step()
@@ -103,6 +116,8 @@ def test_a_spinning_body_turns_at_its_angular_velocity(step):
     # rigid velocities: v = w x (r - c)
     r = sim.pos[rows] - c
     np.testing.assert_allclose(sim.vel[rows], np.cross([0.0, w, 0.0], r), atol=1e-9)
+    if boundary == "mdbc":                      # mDBC's normals turn with the body
+        np.testing.assert_allclose(sim.bound_normal[rows], normals0 @ rodrigues([0.0, w * t, 0.0]).T, atol=1e-9)
 
 
 def test_fluid_and_body_exchange_momentum_exactly():

@@ -211,3 +211,13 @@ def test_a_heavy_body_sinks_and_comes_to_rest_on_the_bottom(tmp_path, sph_main):
     floating = last.type == 2
     assert last.pos[floating, 2].min() > 0.5 * dp                        # above the wall's top row (z = 0)
     assert last.pos.shape[0] == read_particles(out / "Sink.h5").pos.shape[0]
+
+
+def test_a_floating_box_with_mdbc_settles_at_archimedes_draft(tmp_path):
+    # mDBC (Boundary 2, SlipMode 1) on the body and the tank: the normals turn with the body, the densities come
+    # from the ghost nodes. At this coarse dp (3 particle rows in the box) both models come within 0.3 dp; mDBC
+    # within 0.24 dp (sph validate floating: 0.24 dp at dp 0.02, DBC 0.58 dp)
+    from sphcli.validation import floating
+    r = floating.run_case(0.04, 0.5, tmp_path, threads=None, tmax=1.5, boundary=2)
+    assert r["excluded"] == 0
+    assert abs(r["offset_over_dp"]) < 0.35, r["offset_over_dp"]

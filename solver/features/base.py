@@ -6,7 +6,8 @@ A feature is one module with one :class:`Feature` subclass that declares
 * the per-particle arrays it owns (:class:`ArraySpec`: name, row shape, dtype, block). ``Simulation`` allocates them
   only when the scene has the feature, keeps them in ``sim.arrays`` (and as ``sim.<name>``), permutes them in the
   sorts of their block and counts them in :meth:`Simulation.memory_bytes`;
-* its hooks in the step, each called in the order of :attr:`Feature.order` (lowest first):
+* its hooks in the step, each called in the order of :attr:`Feature.order` (lowest first; :attr:`Feature.hook_order`
+  may give one hook another place):
   ``before_interaction`` (at the step start, and at the symplectic midpoint), ``after_interaction``, ``after_update``
   (after each integrator update: Verlet's, the symplectic predictor's and corrector's) and ``before_output`` (bring
   the feature's particles to ``sim.time`` before a part file or a restart, with no side effects). Only the hooks a
@@ -88,6 +89,7 @@ class Feature:
 
     name = ""
     order = 50                          # hooks run lowest first in each stage
+    hook_order: dict = {}               # per hook, an order other than ``order`` (e.g. {"before_interaction": 15})
     inputs: tuple = ()                  # the constructor inputs it reads (unknown inputs are an error)
     arrays: tuple = ()                  # ArraySpecs of the arrays it owns
 
@@ -130,6 +132,9 @@ HOOKS = ("before_interaction", "after_interaction", "after_update", "before_outp
 
 
 def overridden_hooks(features, hook: str) -> list:
-    """The bound methods of the features that override ``hook``, in feature order."""
+    """The bound methods of the features that override ``hook``, lowest order first (a feature's ``hook_order``
+    for this hook, else its ``order``)."""
     base = getattr(Feature, hook)
-    return [getattr(f, hook) for f in features if getattr(type(f), hook) is not base]
+    mine = [f for f in features if getattr(type(f), hook) is not base]
+    mine.sort(key=lambda f: f.hook_order.get(hook, f.order))
+    return [getattr(f, hook) for f in mine]

@@ -84,9 +84,11 @@ def rodrigues(theta) -> np.ndarray:
 
 class FloatingBodies(Feature):
     name = "floating"
-    # after the prescribed motions (10) and DBC (20: its fluid continuity, to which the contact term is added), before
-    # SPS (30: the pair loop's stress must still be the one the forces are the reaction of)
+    # after the prescribed motions (10) and the boundary model (20: DBC's fluid continuity, to which the contact term
+    # is added), before SPS (30: the pair loop's stress must still be the one the forces are the reaction of); but
+    # the bodies are placed before the boundary model reads positions (mDBC's ghost nodes, at 20)
     order = 25
+    hook_order = {"before_interaction": 15, "before_output": 15}
     inputs = ()
     arrays = (ArraySpec("float_body", dtype=np.int64, block="bound", restart="id"),
               ArraySpec("float_pos0", (3,), block="bound", restart="id"),
@@ -110,6 +112,7 @@ class FloatingBodies(Feature):
         self.sums = np.zeros((nb_, 6))            # force and torque of the last interaction
         self.acc = np.zeros((nb_, 6))             # linear and angular acceleration from them (with g)
         self._start = None                        # symplectic: (centre, vel, omega, rot) at the step start
+        self._normal_rot = self.rot.copy()        # mDBC: the rotation the floating particles' normals are at
         g = sim.cfg.gravity
         self.gravity = np.array([g[0], 0.0 if self.two_d else g[1], g[2]], dtype=float)
 
@@ -118,9 +121,9 @@ class FloatingBodies(Feature):
         bodies = tuple(getattr(sim.cfg, "floatings", ()) or ())
         if not bodies:
             return None
-        if sim.ch.boundary != "dbc":
-            raise ValueError("floating bodies need DBC boundaries (Boundary 1); mDBC on floating bodies is not "
-                             "supported")
+        if sim.ch.boundary == "mdbc" and sim.ch.slip != "dbc":
+            raise ValueError("floating bodies with mDBC need SlipMode 1 (no-slip walls on floating bodies are not "
+                             "supported)")
         return cls(sim, bodies)
 
     def initial_arrays(self, sim, inputs) -> dict:
@@ -215,6 +218,13 @@ class FloatingBodies(Feature):
     def _place(self, sim):
         """Put the body particles where the bodies are, with their rigid velocities; re-sort the boundary block."""
         a, nb_ = sim.arrays, sim.nbound
+        if "bound_normal" in a and not np.array_equal(self.rot, self._normal_rot):
+            # mDBC: the normals turn with their body (by the rotation since they were last set)
+            turn = self.rot @ np.transpose(self._normal_rot, (0, 2, 1))
+            rows = np.nonzero(a["float_body"] >= 0)[0]
+            n = a["bound_normal"]
+            n[rows] = np.einsum("rij,rj->ri", turn[a["float_body"][rows]], n[rows])
+            self._normal_rot = self.rot.copy()
         sim.backend.rigid_motion(sim.pos, sim.vel, a["float_pos0"], a["float_body"], self.centre - self.centre0,
                                  self.vel, np.ascontiguousarray(self.rot), self.centre0, self.omega, nb_)
         sim.backend.cells(sim.pos, 0, nb_, sim.g, sim.cell)
@@ -240,6 +250,7 @@ class FloatingBodies(Feature):
         s = np.asarray(s, dtype=float).reshape(len(self.bodies), len(STATE_COLUMNS))
         self.centre, self.vel, self.omega = s[:, 0:3].copy(), s[:, 3:6].copy(), s[:, 6:9].copy()
         self.rot = s[:, 9:18].reshape(-1, 3, 3).copy()
+        self._normal_rot = np.tile(np.eye(3), (len(self.bodies), 1, 1))   # mDBC's normals come back as at t = 0
         self._place(sim)
 
     def diagnostics(self, sim) -> dict:

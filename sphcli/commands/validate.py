@@ -109,13 +109,15 @@ def hydrostatic_cmd(dps, outdir, threads, sweep, workers, scheduler):
 @click.option("--relativeweight", "relws", multiple=True, type=float, help="the box's relative weights "
               "(default 0.5 0.75)")
 @click.option("--tmax", type=float, default=2.0, show_default=True)
+@click.option("--boundary", "boundaries", multiple=True, type=click.Choice(["1", "2"]),
+              help="boundary models: 1 DBC, 2 mDBC (default both)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
 @click.option("--sweep", is_flag=True, help="run the dp list as a sweep at relative weight 0.5 (sph sweep: dask "
               "workers, OUT/sweep_floating/sweep.csv and sweep_pareto.png)")
 @click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
 @click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
-def floating_cmd(dps, relws, tmax, outdir, threads, sweep, workers, scheduler):
+def floating_cmd(dps, relws, tmax, boundaries, outdir, threads, sweep, workers, scheduler):
     """A floating box settling at Archimedes' draft (cases/floating_box): equilibrium error against run time."""
     from sphcli.validation import floating
     out = Path(outdir)
@@ -125,17 +127,19 @@ def floating_cmd(dps, relws, tmax, outdir, threads, sweep, workers, scheduler):
                        log=click.echo)
         return
     rows = []
-    for relw in relws or (0.5, 0.75):
-        for dp in dps or (0.04, 0.02, 0.01):
-            click.echo(f"floating box dp {dp:g}, relative weight {relw:g} ...", err=True)
-            rows.append(floating.run_case(dp, relw, out / "runs", threads=threads, tmax=tmax))
-    cols = [("rw", "relativeweight", 5, "{:g}".format), ("dp", "dp", 6, "{:g}".format),
+    for boundary in boundaries or ("1", "2"):
+        for relw in relws or (0.5, 0.75):
+            for dp in dps or (0.04, 0.02, 0.01):
+                click.echo(f"floating box, Boundary {boundary}, dp {dp:g}, relative weight {relw:g} ...", err=True)
+                rows.append(floating.run_case(dp, relw, out / "runs", threads=threads, tmax=tmax,
+                                              boundary=int(boundary)))
+    cols = [("bound", "boundary", 5, str), ("rw", "relativeweight", 5, "{:g}".format), ("dp", "dp", 6, "{:g}".format),
             ("particles", "particles", 9, str), ("steps", "steps", 7, str), ("wall[s]", "wall_s", 8, "{:.1f}".format),
             ("z_sph", "z_sph", 8, "{:.4f}".format), ("z_Arch", "z_archimedes", 8, "{:.4f}".format),
             ("err/(H+dp)[%]", "err_over_height", 13, lambda v: f"{100 * v:.1f}"),
             ("offset/dp", "offset_over_dp", 9, "{:.2f}".format), ("excl", "excluded", 5, str)]
     click.echo(_table(rows, cols))
-    _write_csv(rows, out / "floating.csv", ["relativeweight", "dp", "particles", "steps", "wall_s", "Mpsteps_per_s",
+    _write_csv(rows, out / "floating.csv", ["boundary", "relativeweight", "dp", "particles", "steps", "wall_s", "Mpsteps_per_s",
                                             "z_sph", "z_archimedes", "err_over_height", "offset_over_dp",
                                             "excluded"])
     floating.plot(rows, out / "floating.png")

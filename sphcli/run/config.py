@@ -215,7 +215,7 @@ def _accinputs(case) -> tuple:
 
 def _floatings(case, params, boundary) -> tuple:
     """The case's floating bodies as the solver's (:class:`solver.features.floating.FloatingBody`), after the
-    checks of what we run with them: RigidAlgorithm 1 (SPH contact), DBC."""
+    checks of what we run with them: RigidAlgorithm 1 (SPH contact), DBC or mDBC with SlipMode 1."""
     bodies = getattr(case, "floatings", ())
     if not bodies:
         return ()
@@ -226,9 +226,9 @@ def _floatings(case, params, boundary) -> tuple:
         what = {0: "collision-free", 2: "DEM", 3: "Chrono"}.get(algo, str(algo))
         raise NotSupportedError(f"RigidAlgorithm = {algo} ({what}) is not supported yet: floating bodies run with "
                                 f"RigidAlgorithm 1 (contact through the SPH forces)", file=xml, element="parameter")
-    if boundary != "dbc":
-        raise NotSupportedError("floating bodies with mDBC (Boundary = 2) are not supported yet: use Boundary 1 "
-                                "(DBC)", file=xml, element="parameter")
+    if boundary == "mdbc" and int(params.get("SlipMode") or 1) != 1:
+        raise NotSupportedError("floating bodies with mDBC SlipMode 2 (no-slip) are not supported yet: use "
+                                "SlipMode 1", file=xml, element="parameter")
     return tuple(FloatingBody(mk=f.mkbound, id_begin=f.begin, id_end=f.begin + f.count, mass=f.massbody,
                               centre=tuple(f.center), inertia=tuple(f.inertia), velocity=tuple(f.velini),
                               omega=tuple(f.omegaini)) for f in bodies)

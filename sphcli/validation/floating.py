@@ -8,7 +8,8 @@ level far from the body (the top fluid particle + dp/2, averaged over the column
 the last part). The SPH centre is the mean over the last heave period (t >= TimeMax - 0.95 s; the heave period of
 this box is about 0.95 s). Error: |z_sph - z_archimedes| / (H + dp), reported with the wall time of each run.
 DBC's fluid-boundary gap (about dp/2 under the body) lifts the body by a fraction of dp, so the error should fall
-about as dp.
+about as dp; mDBC (Boundary 2, SlipMode 1) puts the interface dp/2 beyond the boundary particles and should come
+closer (measured at dp 0.02: 0.24 dp against DBC's 0.58 dp).
 """
 from __future__ import annotations
 
@@ -60,17 +61,19 @@ def equilibrium(run_dir) -> dict:
             "series": (t, zc)}
 
 
-def run_case(dp: float, relw: float, workdir: Path, threads=None, tmax=2.0, progress=False,
+def run_case(dp: float, relw: float, workdir: Path, threads=None, tmax=2.0, boundary: int = 1, progress=False,
              log=lambda *a: None) -> dict:
+    """One run: ``boundary`` 1 (DBC) or 2 (mDBC, SlipMode 1)."""
     def weight(root):
         root.find("casedef/floatings/floating").set("relativeweight", f"{relw:g}")
-    out = prepare("floating_box", workdir, f"floating_dp{dp:g}_rw{relw:g}", dp=dp,
-                  parameters={"TimeMax": tmax, "TimeOut": 0.05}, xml_edit=weight)
+    name = "dbc" if boundary == 1 else "mdbc"
+    out = prepare("floating_box", workdir, f"floating_{name}_dp{dp:g}_rw{relw:g}", dp=dp,
+                  parameters={"TimeMax": tmax, "TimeOut": 0.05, "Boundary": boundary}, xml_edit=weight)
     run = Run(out, threads=threads, progress=progress, log=log)
     t0 = time.perf_counter()
     summary = run.run()
     wall = time.perf_counter() - t0
-    return {"case": "floating_box", "dp": dp, "particles": run.sim.ntotal, "steps": summary["steps"],
+    return {"case": "floating_box", "boundary": name, "dp": dp, "particles": run.sim.ntotal, "steps": summary["steps"],
             "wall_s": wall, "Mpsteps_per_s": summary["particle_steps_per_s"] / 1e6,
             "excluded": run.sim.ntotal - run.sim.n, "outdir": str(out), **equilibrium(out)}
 
@@ -82,14 +85,15 @@ def plot(rows, png: Path):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     for r in rows:
         t, zc = r["series"]
-        a1.plot(t, zc - r["z_archimedes"], label=f"dp {r['dp']:g}, rw {r['relativeweight']:g}")
+        a1.plot(t, zc - r["z_archimedes"], label=f"{r['boundary']} dp {r['dp']:g}, rw {r['relativeweight']:g}")
     a1.axhline(0.0, color="k", lw=0.8)
     a1.set_xlabel("t [s]")
     a1.set_ylabel("centre - Archimedes' equilibrium [m]")
     a1.legend(fontsize=7)
-    for relw in sorted({r["relativeweight"] for r in rows}):
-        sel = [r for r in rows if r["relativeweight"] == relw]
-        a2.loglog([r["wall_s"] for r in sel], [r["err_over_height"] for r in sel], "o-", label=f"rw {relw:g}")
+    for key in sorted({(r["boundary"], r["relativeweight"]) for r in rows}):
+        sel = [r for r in rows if (r["boundary"], r["relativeweight"]) == key]
+        a2.loglog([r["wall_s"] for r in sel], [r["err_over_height"] for r in sel], "o-",
+                  label=f"{key[0]}, rw {key[1]:g}")
         for r in sel:
             a2.annotate(f"dp {r['dp']:g}", (r["wall_s"], r["err_over_height"]), fontsize=7)
     a2.set_xlabel("wall time [s]")
