@@ -110,6 +110,7 @@ def _floating_rows(out):
     return np.array([[float(v) for v in r.split(";")] for r in lines[1:]])
 
 
+@pytest.mark.validation          # 13 s: make validate (the dp 0.04 checks below run in make test)
 def test_the_floating_box_settles_at_archimedes_draft(tmp_path, sph_main):
     out = prepare("floating_box", tmp_path, "fb", dp=DP, parameters={"TimeMax": 1.5, "TimeOut": 0.05})
     code, _, err = sph_main("run", out, "--quiet")
@@ -213,11 +214,14 @@ def test_a_heavy_body_sinks_and_comes_to_rest_on_the_bottom(tmp_path, sph_main):
     assert last.pos.shape[0] == read_particles(out / "Sink.h5").pos.shape[0]
 
 
-def test_a_floating_box_with_mdbc_settles_at_archimedes_draft(tmp_path):
-    # mDBC (Boundary 2, SlipMode 1) on the body and the tank: the normals turn with the body, the densities come
-    # from the ghost nodes. At this coarse dp (3 particle rows in the box) both models come within 0.3 dp; mDBC
-    # within 0.24 dp (sph validate floating: 0.24 dp at dp 0.02, DBC 0.58 dp)
+@pytest.mark.parametrize("boundary", [1, 2])
+def test_the_coarse_floating_box_settles_at_archimedes_draft(tmp_path, boundary):
+    # the CI check at dp 0.04 (3 particle rows in the box), DBC and mDBC (Boundary 2, SlipMode 1: the normals turn
+    # with the body, the densities come from the ghost nodes): both within 0.35 dp of Archimedes (measured: DBC
+    # 0.29 dp, mDBC 0.24 dp; at dp 0.02 0.58 and 0.24 dp, sph validate floating), no particle lost
     from sphcli.validation import floating
-    r = floating.run_case(0.04, 0.5, tmp_path, threads=None, tmax=1.5, boundary=2)
+    r = floating.run_case(0.04, 0.5, tmp_path, threads=None, tmax=1.5, boundary=boundary)
     assert r["excluded"] == 0
     assert abs(r["offset_over_dp"]) < 0.35, r["offset_over_dp"]
+    t, zc = r["series"]
+    assert np.abs(zc[t > 1.0] - r["z_archimedes"]).max() < np.abs(zc[t < 0.5] - r["z_archimedes"]).max()
