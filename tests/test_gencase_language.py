@@ -87,7 +87,7 @@ def test_check_lists_every_problem_at_once(tmp_path):
 <drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0"/><size x="0.4" y="0" zz="0.4"/></drawbox>
 <drawbx/>
 <setmkbound mk="999"/>"""
-    text = case_xml(ml, casedef_extra="<floatings><floating mkbound=\"0\"/></floatings>")
+    text = case_xml(ml, casedef_extra="<properties><property name=\"p\"/></properties>")
     p = write(tmp_path, text)
     code, out, err = sph("gencase", "--check", p)
     assert code == 2
@@ -97,7 +97,7 @@ def test_check_lists_every_problem_at_once(tmp_path):
     assert "zz=" in got and "did you mean" in got
     assert "unknown element <drawbx>" in got
     assert "mk=999" in got
-    assert "floatings is not supported yet" in got
+    assert "properties is not supported yet" in got
     assert len([ln for ln in lines if ln.startswith(("error:", "not supported:"))]) >= 5
     for ln in lines:
         if ln.startswith(("error:", "not supported:")):
