@@ -314,3 +314,31 @@ def test_mesh_file_moved_and_solid_mode(tmp_path):
     case = load_case_def(write(tmp_path, case_xml('<move x="1" y="0" z="0"/>' + stl, **kw)))
     pos = case.lattice.positions(case.node_keys)
     assert len(pos) == 125 and np.isclose(pos[:, 0].min(), 1.0) and np.isclose(pos[:, 0].max(), 1.4)
+
+
+# ------------------------------------------------------------------------------------------------- bcc lattice
+
+def test_bcc_boundary_lattice_doubles_a_solid_box_and_leaves_the_fluid_cubic(tmp_path):
+    """<lattice bound="2" fluid="1">: boundaries on two cubic lattices dp/2 apart, fluid on the first only. A solid
+    box 0.7..1.0 x 0..0.6 x 0..0.5 at dp 0.1 has 4 x 7 x 6 nodes on each (its limits are ties on the second one and
+    round up, although 0.7/0.1 is 6.999... in floating point); the fluid box 2 x 1 x 1 m is 21 x 11 x 11 nodes on
+    the first lattice only; in 2D lattice 2 is refused."""
+    ml = """<setdrawmode mode="full"/><setmkfluid mk="0"/><drawbox><boxfill>solid</boxfill>
+<point x="2" y="0" z="0"/><size x="2" y="1" z="1"/></drawbox>
+<setmkbound mk="0"/><drawbox><boxfill>solid</boxfill><point x="0.7" y="0" z="0"/><size x="0.3" y="0.6" z="0.5"/>
+</drawbox>"""
+    head_constants = '<constantsdef><lattice bound="2" fluid="1"/><hswl value="1" auto="false"/></constantsdef>'
+    text = case_xml(ml, pmin=(-1, -1, -1), pmax=(5, 2, 2)).replace(
+        '<constantsdef><hswl value="1" auto="false"/></constantsdef>', head_constants)
+    case = load_case_def(write(tmp_path, text))
+    counts = nodes_by_mk(case)
+    bound_mk, fluid_mk = case.mkconfig.bound_mk(0), case.mkconfig.fluid_mk(0)
+    assert counts == {bound_mk: 2 * 4 * 7 * 6, fluid_mk: 21 * 11 * 11}
+    pos = case.node_positions(case.node_keys[case.node_mk == bound_mk])
+    second = np.abs(pos[:, 0] * 10 - np.round(pos[:, 0] * 10)) > 0.25   # the partner: x = 0.75, 0.85, ...
+    assert second.sum() == 4 * 7 * 6
+    np.testing.assert_allclose(pos[second].min(axis=0), [0.75, 0.05, 0.05], atol=1e-12)
+    np.testing.assert_allclose(pos[second].max(axis=0), [1.05, 0.65, 0.55], atol=1e-12)
+    text2d = case_xml(BOX).replace('<constantsdef><hswl value="1" auto="false"/></constantsdef>', head_constants)
+    with pytest.raises(CaseError, match="lattice bound=2 .* is for 3D cases"):
+        load_case_def(write(tmp_path, text2d, "Two_Def.xml"))

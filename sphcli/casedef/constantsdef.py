@@ -1,7 +1,7 @@
 """``<casedef><constantsdef>``: the physical constants of a case and GenCase's computed ones.
 
 Elements (DualSPHysics names, ``value`` attribute unless noted; ``auto="true"`` or a missing element means computed):
-``lattice bound= fluid=`` (1 cubic, the only one supported), ``gravity x y z`` (0,0,-9.81), ``rhop0`` (1000),
+``lattice bound= fluid=`` (1 cubic; bound 2, body-centred cubic, in 3D: :mod:`sphcli.gencase.nodes`), ``gravity x y z`` (0,0,-9.81), ``rhop0`` (1000),
 ``rhopgradient`` (2), ``hswl`` (auto), ``gamma`` (7), ``speedsystem`` (auto), ``coefsound`` (20), ``speedsound``
 (auto), ``coefh`` (0.866025) or ``hdp`` (only one of the two), ``cflnumber`` (0.2), and the computed ``h``, ``b``,
 ``massbound``, ``massfluid`` (a user value with ``auto="false"`` overrides them, as in GenCase). ``eps`` is accepted
@@ -43,6 +43,7 @@ class ConstantsDef:
     coefh: float | None = None          # None: hdp given, or neither (then DEFAULT_COEFH)
     hdp: float | None = None
     cflnumber: float = 0.2
+    lattice_bound: int = 1              # 1 cubic; 2 body-centred cubic (GenCase's bcc, boundaries of 3D cases)
     # user values for the auto quantities (None = auto)
     given: dict = field(default_factory=dict)
     lines: dict = field(default_factory=dict)   # element name -> source line, for later messages
@@ -143,10 +144,13 @@ def parse_constantsdef(elem, ctx: Ctx) -> ConstantsDef:
         cd.lines[c.tag] = c.sourceline
         tag = c.tag
         if tag == "lattice":
-            for a in ("bound", "fluid"):
-                v = ctx.int_attr(c, a, 1)
-                if v != 1:
-                    raise ctx.error(c, f"lattice {a}={v} is not supported yet (only 1, cubic)", NotSupportedError)
+            v = ctx.int_attr(c, "fluid", 1)
+            if v != 1:
+                raise ctx.error(c, f"lattice fluid={v} is not supported yet (only 1, cubic)", NotSupportedError)
+            v = ctx.int_attr(c, "bound", 1)
+            if v not in (1, 2):
+                raise ctx.error(c, f"lattice bound={v}: GenCase's lattices are 1 (cubic) and 2 (body-centred cubic)")
+            cd.lattice_bound = v
         elif tag == "gravity":
             cd.gravity = ctx.point(c)
             if math.hypot(*cd.gravity) > MAX_GRAVITY:

@@ -69,6 +69,7 @@ class CaseDef:
     domain_spec: DomainSpec
     node_keys: np.ndarray             # drawn lattice nodes (sorted keys) ...
     node_mk: np.ndarray               # ... and their mk (void nodes removed)
+    lattice2: Lattice | None = None   # lattice bound="2": the bcc boundary sublattice (its keys offset, see below)
     motion: MotionDef = field(default_factory=MotionDef)
     wavepaddles: WavePaddles = field(default_factory=WavePaddles)
     gauges: GaugesSpec | None = None
@@ -103,6 +104,19 @@ class CaseDef:
     @property
     def data2d(self) -> bool:
         return self.definition.data2d
+
+    def node_positions(self, keys) -> np.ndarray:
+        """Coordinates of node keys; with a bcc boundary (``lattice2``), keys from ``prod(lattice.shape)`` on are
+        the second sublattice's (key - that offset)."""
+        keys = np.asarray(keys, np.int64)
+        if self.lattice2 is None:
+            return self.lattice.positions(keys)
+        off = int(np.prod(self.lattice.shape))
+        second = keys >= off
+        pos = np.empty((len(keys), 3))
+        pos[~second] = self.lattice.positions(keys[~second])
+        pos[second] = self.lattice2.positions(keys[second] - off)
+        return pos
 
 
 def case_name(path: Path) -> str:
@@ -170,6 +184,26 @@ def _check_mk_refs(motion: MotionDef, wavepaddles: WavePaddles, mkconfig: MkConf
                             f"boundcount={mkconfig.boundcount}>)", file=ctx.file, line=p.line, element="piston")
 
 
+def _bcc_boundary(definition, lattice, mainlist, ctx: Ctx, mkconfig, keys, mks, parameters):
+    """GenCase's ``<lattice bound="2">`` (body-centred cubic boundaries): the mainlist's boundary drawing again on
+    the cubic lattice shifted by dp/2 along x, y and z (the cube centres, :meth:`Lattice.bcc_partner`: same index
+    bounds, snapping relative to the first lattice); fluid is drawn on the first lattice only. Measured against GenCase's counts for DualSPHysics's
+    CaseFloating (every mk equal: a 2 m solid box at dp 0.1 has 2 x 21^3 particles). Returns (the second
+    lattice, keys and mks of both: the second's keys offset by the first's node count)."""
+    if definition.data2d:
+        raise ctx.error(mainlist, "lattice bound=2 (body-centred cubic) is for 3D cases; this one is 2D")
+    if int(parameters.get("Boundary") or 1) == 2:
+        raise CaseError("mDBC (Boundary 2) with lattice bound=2 is not supported yet (its normals are computed on "
+                        "the cubic lattice)", file=ctx.file, element="parameter")
+    lattice2 = lattice.bcc_partner()
+    state2 = DrawState(ctx, lattice2, mkconfig, bound_only=True)
+    run_mainlist(mainlist, state2)
+    k2, m2 = state2.canvas.resolve()
+    bound = (m2 != 0) & ~mkconfig.is_fluid(m2)
+    off = int(np.prod(lattice.shape))
+    return lattice2, np.concatenate([keys, k2[bound] + off]), np.concatenate([mks, m2[bound]])
+
+
 def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     """Parse, validate and draw a case definition; raises CaseError (file, line, element) on any mistake."""
     path = Path(path)
@@ -230,6 +264,11 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     run_mainlist(mainlist, state)
     keys, mks = state.canvas.resolve()
     keep = mks != 0
+    lattice2 = None
+    if constants.lattice_bound == 2:
+        lattice2, keys, mks = _bcc_boundary(definition, lattice, mainlist, ctx, mkconfig, keys[keep], mks[keep],
+                                            parameters)
+        keep = np.ones(len(keys), dtype=bool)
     for a in accinputs:          # a group must have particles: an accinput on nothing is a mistake, not a no-op
         for m in a.mkfluids:
             if not np.any(mks[keep] == mkconfig.fluid_mk(m)):
@@ -237,7 +276,7 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
                                 line=a.line, element="accinput")
     return CaseDef(path=path, name=case_name(path), tree=tree, names=dict(ctx.names), constantsdef=constants,
                    mkconfig=mkconfig, definition=definition, lattice=lattice, parameters=parameters,
-                   domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], motion=motion,
+                   domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], lattice2=lattice2, motion=motion,
                    wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs, floatings=floatings, initials=initials,
                    draw_shapes=state.shapes,
                    warnings=definition_warnings(definition, ctx) + state.warnings)

@@ -193,7 +193,7 @@ def build(case: CaseDef, outdir=None) -> Built:
     order = np.lexsort((keys, mk, ptype))
     keys, mk, ptype = keys[order], mk[order], ptype[order]
     lat = case.lattice
-    pos = lat.positions(keys)
+    pos = case.node_positions(keys)
     fluid = ptype == TYPE_FLUID
     hswl_auto = float(pos[fluid, 2].max() - pos[fluid, 2].min()) if fluid.any() else None
     checks.check_gravity(case)

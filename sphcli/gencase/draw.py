@@ -124,6 +124,7 @@ class DrawState:
     shapes: list = None                   # Paints: one dict per paint (line, tag, mk, keys, shape), + shapeouts
     matrix: np.ndarray = None             # 4 x 4 affine transformation of later draw commands (move, rotate)
     shapeout_from: int = 0                # first paint the next <shapeout> writes (after a reset="true")
+    bound_only: bool = False              # the second lattice of a bcc boundary: fluid paints and fills are skipped
 
     def __post_init__(self):
         if self.canvas is None:
@@ -134,6 +135,11 @@ class DrawState:
             self.matrix = np.eye(4)
         # reading the file leniently (TinyXML-only defects) is said once, with the case's other warnings
         self.warnings = list(getattr(self.ctx, "warnings", [])) + self.warnings
+
+    @property
+    def skips_fluid(self) -> bool:
+        """The bcc boundary lattice draws no fluid (GenCase's ``<lattice bound="2" fluid="1">``)."""
+        return self.bound_only and self.mk is not None and bool(self.mkconfig.is_fluid(self.mk))
 
     @property
     def transformed(self) -> bool:
@@ -161,6 +167,8 @@ class DrawState:
         if self.mk is None:
             raise self.ctx.error(elem, f"<{elem.tag}> before any <setmkbound>, <setmkfluid> or <setmkvoid>: "
                                        f"no mk to draw with")
+        if self.skips_fluid:
+            return 0
         n = self.canvas.paint(keys, self.mk)
         self.log.append((elem.sourceline, elem.tag, n))
         self.shapes.append({"line": elem.sourceline, "tag": elem.tag, "mk": self.mk,
@@ -473,6 +481,8 @@ def _fillbox(elem, state: DrawState):
 
     ctx, lat = state.ctx, state.lattice
     ctx.check_children(elem, {"modefill", "point", "size", "endpoint"})
+    if state.skips_fluid:           # a fluid fill on the bcc boundary lattice: nothing to draw
+        return
     mf = ctx.child(elem, "modefill")
     mode = (mf.text or "").strip().lower() if mf is not None else "void"
     if mode != "void":

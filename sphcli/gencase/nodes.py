@@ -131,6 +131,18 @@ class Lattice:
         lat._set(dp, pointref, lo, hi, data2d, posy)
         return lat
 
+    def bcc_partner(self) -> "Lattice":
+        """The second sublattice of GenCase's body-centred cubic lattice (``<lattice bound="2">``, 3D): this one's
+        nodes shifted by dp/2 along x, y and z, with the same index bounds. A limit on a node of this lattice is a
+        tie between two of the partner's and rounds up, also where floating point puts it a hair below (0.7/0.1 =
+        6.999...): the partner snaps relative to this lattice's pointref with a tolerance of EPS lattice units.
+        Measured: this reproduces GenCase's counts on every mk of CaseFloating (without the tolerance its piston
+        gets a fifth row of nodes; without the common index bounds its tank loses its top row)."""
+        lat = Lattice.from_indices(self.dp, tuple(self.ref + 0.5 * self.dp), self.lo, self.hi, self.data2d, self.posy)
+        lat._sref = self.ref.copy()
+        lat._half = EPS
+        return lat
+
     def _set(self, dp, pointref, lo, hi, data2d, posy):
         if not (dp > 0 and math.isfinite(dp)):
             raise GeometryError(f"dp must be a positive number, got {dp}")
@@ -140,6 +152,10 @@ class Lattice:
         self.hi = np.array(hi, dtype=np.int64)
         self.data2d = bool(data2d)
         self.posy = float(posy)
+        # snapping: node i is nearest to v when i = floor((v - _sref)/dp + _half); a plain lattice has _sref = ref and
+        # _half = 1/2, a bcc partner (bcc_partner) its parent's ref and EPS (its ties round up)
+        self._sref = self.ref
+        self._half = 0.5
 
     @property
     def shape(self) -> np.ndarray:
@@ -158,8 +174,8 @@ class Lattice:
         if self.data2d and axis == 1:
             inside = vmin - EPS * self.dp <= self.posy <= vmax + EPS * self.dp
             return (0, 0) if inside else (1, 0)
-        a = math.floor((vmin - self.ref[axis]) / self.dp + 0.5)
-        b = math.floor((vmax - self.ref[axis]) / self.dp + 0.5)
+        a = math.floor((vmin - self._sref[axis]) / self.dp + self._half)
+        b = math.floor((vmax - self._sref[axis]) / self.dp + self._half)
         return max(a, int(self.lo[axis])), min(b, int(self.hi[axis]))
 
     def cell_range(self, axis: int, vmin: float, vmax: float) -> tuple[int, int]:
@@ -167,8 +183,12 @@ class Lattice:
         (GenCase's fillbox: a node on the box's top face stays empty), in plain double arithmetic."""
         if self.data2d and axis == 1:
             return self.index_range(axis, vmin, vmax)
-        a = math.ceil((vmin - self.ref[axis]) / self.dp + 0.5)
-        b = math.floor((vmax - self.ref[axis]) / self.dp - 0.5)
+        umin = (vmin - self._sref[axis]) / self.dp
+        umax = (vmax - self._sref[axis]) / self.dp
+        if self._half == 0.5:
+            a, b = math.ceil(umin + 0.5), math.floor(umax - 0.5)
+        else:                       # a bcc partner: node i's cell is [i, i + 1] in the parent's units
+            a, b = math.ceil(umin - EPS), math.floor(umax + EPS) - 1
         return max(a, int(self.lo[axis])), min(b, int(self.hi[axis]))
 
     def plane_index(self, axis: int, v: float) -> int | None:
@@ -177,7 +197,7 @@ class Lattice:
         A face of a shape that does not lie on the lattice is snapped to the nearest lattice plane."""
         if self.data2d and axis == 1:
             return 0 if abs(v - self.posy) <= EPS * self.dp else None
-        i = math.floor((v - self.ref[axis]) / self.dp + 0.5)
+        i = math.floor((v - self._sref[axis]) / self.dp + self._half)
         return i if self.lo[axis] <= i <= self.hi[axis] else None
 
     def node_index(self, p) -> tuple[int, int, int]:
@@ -187,7 +207,7 @@ class Lattice:
             if self.data2d and a == 1:
                 out.append(0)
             else:
-                out.append(math.floor((p[a] - self.ref[a]) / self.dp + 0.5))
+                out.append(math.floor((p[a] - self._sref[a]) / self.dp + self._half))
         return tuple(out)
 
     def in_domain(self, ijk) -> bool:
