@@ -94,6 +94,7 @@ def test_given_mass_centre_and_inertia_are_kept(tmp_path, sph_main):
                               '<inertia x="0.1" y="0.2" z="0.3" /><velini x="0.1" y="0" z="0" /></floating>')
     code, out, err = sph_main("gencase", src, tmp_path / "out")
     assert code == 0, err
+    assert "Floating mkbound 50: 66 particles, massbody 7.5 kg" in out and "center (0.61, 0, 0.44)" in out
     (body,) = load_resolved_case(tmp_path / "out").floatings
     assert body.massbody == 7.5 and body.center == (0.61, 0.0, 0.44) and body.velini == (0.1, 0.0, 0.0)
     assert np.allclose(np.reshape(body.inertia, (3, 3)), np.diag([0.1, 0.2, 0.3]))

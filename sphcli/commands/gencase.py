@@ -80,6 +80,10 @@ def gencase_cmd(case_xml: str, outdir: str | None, check_only: bool):
     if res.normals:
         echo("mDBC normals (normal + bdist in the particle file): " +
              ", ".join(f"{k} {v}" for k, v in res.normals.items()))
+    for f in (res.case.floatings if res.case is not None else ()):
+        diag = ", ".join(f"{v:.6g}" for v in (f.inertia[0], f.inertia[4], f.inertia[8]))
+        echo(f"Floating mkbound {f.mkbound}: {f.count} particles, massbody {f.massbody:.6g} kg (masspart "
+             f"{f.massbody / f.count:.6g} kg), center {_xyz(f.center)}, inertia diagonal ({diag}) kg m^2")
     echo(f"Particle extent: {_xyz(res.particle_min)} - {_xyz(res.particle_max)}")
     echo(f"Simulation domain: {_xyz(res.domain[0])} - {_xyz(res.domain[1])}")
     # wave paddles: the theory facts (k, L, celerity, stroke, Ursell, Miche/Madsen warnings), as sph run prints
