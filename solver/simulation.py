@@ -181,6 +181,9 @@ class Simulation:
         del given, inputs, order
         self._hooks = {h: overridden_hooks(self.features, h)
                        for h in ("before_interaction", "after_interaction", "after_update", "before_output")}
+        # features whose particles' speed also bounds the time step (floating bodies: DualSPHysics's DtAllParticles
+        # 0 counts fluid and floating particles)
+        self._speed_bounds = [f for f in self.features if hasattr(f, "max_speed2")]
         self._pair_arrays = tuple(self.arrays[name] if name in self.arrays else np.empty(*_EMPTY[name])
                                   for name in PAIR_LOOP_ARRAYS)
         sh = self.arrays.get("shiftgrad")
@@ -286,6 +289,8 @@ class Simulation:
             return cfg.dtfixed
         vstart = 0 if cfg.dt_all_particles else self.nbound
         a2, v2, vd = self.backend.step_maxima(self.ace, self.vel, self.viscdt, self.nbound, vstart, self.n)
+        for f in self._speed_bounds:
+            v2 = max(v2, f.max_speed2(self))
         h = cfg.h
         dtf = math.sqrt(h / math.sqrt(a2)) if a2 > 0 else math.inf
         dtcv = h / (max(cfg.c0, 10.0 * math.sqrt(v2)) + h * vd)

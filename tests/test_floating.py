@@ -173,3 +173,14 @@ def test_a_tumbling_body_keeps_its_angular_momentum_and_energy(step, tol):
     assert np.abs(iw @ w - L0).max() < tol * np.linalg.norm(L0)
     assert abs(w @ iw @ w - E0) < tol * E0
     np.testing.assert_allclose(f.rot[0] @ f.rot[0].T, np.eye(3), atol=1e-12)   # still a rotation
+
+
+def test_a_fast_body_bounds_the_time_step():
+    # DualSPHysics's DtAllParticles = 0 counts fluid and floating particles: a body at 5 m/s (c0 = 20 m/s) must
+    # take the step down to CFL h / (10 |v|), as a fluid particle that fast would; no gravity, fluid at rest, so
+    # nothing else limits it (and the step stays above DtMin = 0.05 h / c0)
+    body_pts = _box(0.0, 2.0, 4, 3)
+    fluid_pts = _box(2.5, -1.0, 6, 4)
+    sim, body = _scene("verlet", body_pts, fluid_pts, mass=3.0, gravity=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, -5.0))
+    dt = sim.step()
+    assert dt == pytest.approx(sim.cfg.cflnumber * sim.cfg.h / (10.0 * 5.0), rel=1e-12)

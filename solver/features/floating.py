@@ -113,6 +113,7 @@ class FloatingBodies(Feature):
         self.acc = np.zeros((nb_, 6))             # linear and angular acceleration from them (with g)
         self._start = None                        # symplectic: (centre, vel, omega, rot) at the step start
         self._normal_rot = self.rot.copy()        # mDBC: the rotation the floating particles' normals are at
+        self._rmax = None                         # per body, the largest particle distance from the centre
         g = sim.cfg.gravity
         self.gravity = np.array([g[0], 0.0 if self.two_d else g[1], g[2]], dtype=float)
 
@@ -234,6 +235,17 @@ class FloatingBodies(Feature):
             why = " (or crossed a periodic side: a body across one is not supported)" if any(sim.ch.periodic) else ""
             sim.fail("floating", f"{len(bad)} floating particle(s) left the domain{why}", bad)
         sim.sort_boundary()
+
+    def max_speed2(self, sim) -> float:
+        """The largest squared speed of a floating particle, |V| + |w| r_max per body (r_max: its particles' largest
+        distance from the centre at the start): the time step counts floating particles as DualSPHysics does."""
+        if self._rmax is None:
+            a, nb_ = sim.arrays, sim.nbound
+            body = a["float_body"][:nb_]
+            r = np.linalg.norm(a["float_pos0"][:nb_] - self.centre0[np.maximum(body, 0)], axis=1)
+            self._rmax = np.array([r[body == k].max() for k in range(len(self.bodies))])
+        speed = np.linalg.norm(self.vel, axis=1) + np.linalg.norm(self.omega, axis=1) * self._rmax
+        return float((speed ** 2).max())
 
     def bodies_table(self) -> np.ndarray:
         """One row per body: :data:`STATE_COLUMNS` (centre, velocity, angular velocity, rotation matrix)."""
