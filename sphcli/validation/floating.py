@@ -3,13 +3,15 @@ the buoyancy (Archimedes), for several relative weights and dp.
 
 The body is N particles of volume dp^2 each, so its particle box is (W + dp) x (H + dp) (H the height of its
 particle rows, from the first part) and its draft at equilibrium is d = relativeweight (H + dp); its centre then
-sits at z_s - d + (H + dp)/2, z_s the still-water
-level far from the body (the top fluid particle + dp/2, averaged over the columns more than 0.3 m from the body at
-the last part). The SPH centre is the mean over the last heave period (t >= TimeMax - 0.95 s; the heave period of
-this box is about 0.95 s). Error: |z_sph - z_archimedes| / (H + dp), reported with the wall time of each run.
-DBC's fluid-boundary gap (about dp/2 under the body) lifts the body by a fraction of dp, so the error should fall
-about as dp; mDBC (Boundary 2, SlipMode 1) puts the interface dp/2 beyond the boundary particles and should come
-closer (measured at dp 0.02: 0.24 dp against DBC's 0.58 dp).
+sits at z_s - d + (H + dp)/2. The still-water level z_s follows from the volumes, not from the free surface at one
+instant (the body's heave excites the tank's symmetric sloshing mode, of about the same period, which moves the
+free surface far from the body by several mm): the fluid's particle area N_f dp^2, less its hydrostatic compression
+(a fraction g h / (2 c0^2), 0.13 % at dp 0.02), plus the displaced area relativeweight N dp^2, spread over the
+fluid's width, above the fluid's bottom (the lowest fluid row - dp/2, the width the columns span + dp, both at the
+start). The SPH centre is the mean over the last heave period (t >= TimeMax - 0.95 s). Error: |z_sph -
+z_archimedes| / (H + dp), reported with the wall time of each run. DBC's fluid-boundary gap under the body lifts
+it by a fraction of dp; mDBC (Boundary 2, SlipMode 1) puts the interface dp/2 beyond the boundary particles and
+comes closer.
 """
 from __future__ import annotations
 
@@ -27,6 +29,8 @@ PERIOD = 0.95           # its heave period (measured at dp 0.02) [s]
 
 
 def still_water_level(part_path, dp: float) -> float:
+    """The free surface far from the body at one part: the top fluid particle + dp/2, averaged over the columns
+    more than 0.3 m from the body (for comparison: it moves with the sloshing)."""
     p = read_particles(part_path)
     fluid = p.type == TYPE_FLUID
     x, z = p.pos[fluid, 0], p.pos[fluid, 2]
@@ -45,18 +49,27 @@ def equilibrium(run_dir) -> dict:
     (body,) = case.floatings
     dp, rhop0 = float(case.constants["dp"]), float(case.constants["rhop0"])
     dim = 2 if case.constants["data2d"] else 3
-    relw = body.massbody / (rhop0 * body.count * dp ** dim)
+    relw = round(body.massbody / (rhop0 * body.count * dp ** dim), 9)
     rows = np.array([[float(v) for v in r.split(";")]
                      for r in (out / "data" / "FloatingMotion.csv").read_text().splitlines()[1:]])
     t, zc = rows[:, 1], rows[:, 5]
     z_sph = float(zc[t >= t[-1] - PERIOD].mean())
     parts = list_parts(out)
-    level = still_water_level(parts[-1][1], dp)
     first = read_particles(parts[0][1])
     zb = first.pos[first.type == TYPE_FLOATING, 2]
     height = float(zb.max() - zb.min()) + dp        # the particle box: (rows - 1) dp + dp (H + dp when H/dp is whole)
+    fluid = first.pos[first.type == TYPE_FLUID]
+    width = float(fluid[:, 0].max() - fluid[:, 0].min()) + dp
+    bottom = float(fluid[:, 2].min()) - 0.5 * dp
+    g = float(abs(case.constants["gravity"][2]))
+    c0 = float(case.constants["cs0"])
+    area = len(fluid) * dp * dp
+    depth = area / width
+    area *= 1.0 - g * depth / (2.0 * c0 * c0)       # the mean hydrostatic compression of the column
+    level = bottom + (area + relw * body.count * dp * dp) / width
     z_exact = level - relw * height + 0.5 * height
-    return {"relativeweight": relw, "z_sph": z_sph, "z_archimedes": z_exact,
+    return {"relativeweight": relw, "z_sph": z_sph, "z_archimedes": z_exact, "level": level,
+            "level_surface": still_water_level(parts[-1][1], dp),
             "err_over_height": abs(z_sph - z_exact) / height, "offset_over_dp": (z_sph - z_exact) / dp,
             "series": (t, zc)}
 
