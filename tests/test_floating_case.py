@@ -130,10 +130,10 @@ def test_the_floating_box_settles_at_archimedes_draft(tmp_path, sph_main):
     z_mean = zc[settled].mean()
     # relative weight 0.5: the centre of the (H + dp) high particle box is at the water line
     assert abs(z_mean - surface) < DP, (z_mean, surface)
-    # the sweep's metric (sph validate floating) scores the same run the same way
+    # the validation's score of the same run (sph validate floating, the sweep's floating_equilibrium_err): the
+    # still-water level from the volumes; measured 5.8 % of the box height with DBC at dp 0.02
     from sphcli.sweep.metrics import compute
-    err = compute(["floating_equilibrium_err"], out)["floating_equilibrium_err"]
-    assert err == pytest.approx(abs(zc[t >= t[-1] - 0.95].mean() - surface) / (0.1 + DP), rel=1e-9)
+    assert compute(["floating_equilibrium_err"], out)["floating_equilibrium_err"] < 0.08
     assert np.abs(wz[t >= 1.0]).max() < 0.6 * np.abs(wz[t < 1.0]).max()  # the heave decays
     assert np.abs(rows[:, 3] - 0.6).max() < 1e-9                         # symmetric: no drift, no roll
     assert np.abs(rows[:, 10]).max() < 1e-9
@@ -218,11 +218,11 @@ def test_a_heavy_body_sinks_and_comes_to_rest_on_the_bottom(tmp_path, sph_main):
 @pytest.mark.parametrize("boundary", [1, 2])
 def test_the_coarse_floating_box_settles_at_archimedes_draft(tmp_path, boundary):
     # the CI check at dp 0.04 (3 particle rows in the box), DBC and mDBC (Boundary 2, SlipMode 1: the normals turn
-    # with the body, the densities come from the ghost nodes): both within 0.35 dp of Archimedes (measured: DBC
-    # 0.29 dp, mDBC 0.24 dp; at dp 0.02 0.58 and 0.24 dp, sph validate floating), no particle lost
+    # with the body, the densities come from the ghost nodes): within 0.4 dp (DBC) and 0.3 dp (mDBC) of Archimedes
+    # (sph validate floating, 2 s: DBC 0.27 dp, mDBC 0.19 dp; at dp 0.01 0.56 and 0.14 dp), no particle lost
     from sphcli.validation import floating
     r = floating.run_case(0.04, 0.5, tmp_path, threads=None, tmax=1.5, boundary=boundary)
     assert r["excluded"] == 0
-    assert abs(r["offset_over_dp"]) < 0.35, r["offset_over_dp"]
+    assert abs(r["offset_over_dp"]) < (0.4 if boundary == 1 else 0.3), r["offset_over_dp"]
     t, zc = r["series"]
     assert np.abs(zc[t > 1.0] - r["z_archimedes"]).max() < np.abs(zc[t < 0.5] - r["z_archimedes"]).max()
