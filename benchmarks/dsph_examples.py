@@ -112,8 +112,9 @@ def main(argv=None) -> int:
         rel = xml.relative_to(root.parent).as_posix()
         t0 = time.perf_counter()
         try:
-            p = subprocess.run([sys.executable, __file__, "--one", str(xml), "--run", str(args.run)],
-                               capture_output=True, text=True, timeout=args.timeout)
+            # in the case's folder, as a user runs it (sph run looks for motion files there too)
+            p = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--one", str(xml), "--run",
+                                str(args.run)], capture_output=True, text=True, timeout=args.timeout, cwd=xml.parent)
             lines = p.stdout.strip().splitlines()
             res = json.loads(lines[-1]) if lines and lines[-1].startswith("{") else {
                 "result": f"crash (exit {p.returncode}): " + (p.stderr.strip().splitlines() or [""])[-1],
