@@ -22,8 +22,9 @@ with the fluid's scheme: symplectic, V^{n+1/2} = V^n + a^n dt/2, R^{n+1/2} = R^n
 a^{n+1/2} dt, R^{n+1} = R^n + (V^n + V^{n+1}) dt/2 (w and Q alike, Q advanced by the rotation of angle
 |w| dt about w, Rodrigues); Verlet: V^{n+1} = V^n + a^n dt, R^{n+1} = R^n + V^n dt + a^n dt^2/2. Before each
 interaction the particles are put where the body is: r_j = R_b + Q_b (r_j(0) - R_b(0)), v_j = V_b + w_b x (r_j -
-R_b); their densities are the boundary model's (DBC). Until ``ftpause`` (DualSPHysics's FtPause) the bodies are held
-(the forces are computed, the motion is not integrated).
+R_b); their densities are the boundary model's (DBC, or mDBC with SlipMode 1, whose normals turn with the body).
+Until ``ftpause`` (DualSPHysics's FtPause) the bodies are held (the forces are computed, the motion is not
+integrated). The bodies' speeds bound the time step as the fluid's do (:meth:`FloatingBodies.max_speed2`).
 
 Differences from DualSPHysics, on purpose: the fluid sees a floating particle with the boundary particle mass
 (DualSPHysics gives it M_b / N_b); a body's mass enters only its own equations of motion. The equilibrium (the
