@@ -27,8 +27,8 @@ def _cfg(step, bodies, gravity=(0.0, 0.0, -9.81), ftpause=0.0, boundary="dbc"):
     c0 = 20.0
     b = c0 ** 2 * RHO0 / 7
     # the damping tests' choice set (Fourtakas DDT): no extra pair-loop compilation in the suite
-    return SolverConfig(choices=Choices(dim=2, step=step, ddt="fourtakas", boundary=boundary), dp=DP, h=h, c0=c0, rhop0=RHO0,
-                        gamma=7.0, b=b, gravity=gravity, massfluid=RHO0 * DP ** 2, massbound=RHO0 * DP ** 2,
+    return SolverConfig(choices=Choices(dim=2, step=step, ddt="fourtakas", boundary=boundary), dp=DP, h=h, c0=c0,
+                        rhop0=RHO0, gamma=7.0, b=b, gravity=gravity, massfluid=RHO0 * DP ** 2, massbound=RHO0 * DP ** 2,
                         domain_min=(-2.0, 0.0, -2.0), domain_max=(4.0, 0.0, 4.0), floatings=tuple(bodies),
                         ftpause=ftpause)
 

@@ -187,14 +187,15 @@ def _check_mk_refs(motion: MotionDef, wavepaddles: WavePaddles, mkconfig: MkConf
 def _bcc_boundary(definition, lattice, mainlist, ctx: Ctx, mkconfig, keys, mks, parameters):
     """GenCase's ``<lattice bound="2">`` (body-centred cubic boundaries): the mainlist's boundary drawing again on
     the cubic lattice shifted by dp/2 along x, y and z (the cube centres, :meth:`Lattice.bcc_partner`: same index
-    bounds, snapping relative to the first lattice); fluid is drawn on the first lattice only. Measured against GenCase's counts for DualSPHysics's
-    CaseFloating (every mk equal: a 2 m solid box at dp 0.1 has 2 x 21^3 particles). Returns (the second
-    lattice, keys and mks of both: the second's keys offset by the first's node count)."""
+    bounds, snapping relative to the first lattice); fluid is drawn on the first lattice only. Measured against
+    GenCase's counts for DualSPHysics's CaseFloating (every mk equal: a 2 m solid box at dp 0.1 has 2 x 21^3
+    particles). Returns (the second lattice, keys and mks of both: the second's keys offset by the first's node
+    count, so the keys stay sorted)."""
     if definition.data2d:
         raise ctx.error(mainlist, "lattice bound=2 (body-centred cubic) is for 3D cases; this one is 2D")
     if int(parameters.get("Boundary") or 1) == 2:
-        raise CaseError("mDBC (Boundary 2) with lattice bound=2 is not supported yet (its normals are computed on "
-                        "the cubic lattice)", file=ctx.file, element="parameter")
+        raise NotSupportedError("mDBC (Boundary 2) with lattice bound=2 is not supported yet (its normals are "
+                                "computed on the cubic lattice)", file=ctx.file, element="parameter")
     lattice2 = lattice.bcc_partner()
     state2 = DrawState(ctx, lattice2, mkconfig, bound_only=True)
     run_mainlist(mainlist, state2)
@@ -277,6 +278,6 @@ def load_case_def(path, *, require_parameters: bool = True) -> CaseDef:
     return CaseDef(path=path, name=case_name(path), tree=tree, names=dict(ctx.names), constantsdef=constants,
                    mkconfig=mkconfig, definition=definition, lattice=lattice, parameters=parameters,
                    domain_spec=domain, node_keys=keys[keep], node_mk=mks[keep], lattice2=lattice2, motion=motion,
-                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs, floatings=floatings, initials=initials,
-                   draw_shapes=state.shapes,
+                   wavepaddles=wavepaddles, gauges=gauges, damping=damping, accinputs=accinputs,
+                   floatings=floatings, initials=initials, draw_shapes=state.shapes,
                    warnings=definition_warnings(definition, ctx) + state.warnings)

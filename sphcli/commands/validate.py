@@ -139,9 +139,9 @@ def floating_cmd(dps, relws, tmax, boundaries, outdir, threads, sweep, workers, 
             ("err/(H+dp)[%]", "err_over_height", 13, lambda v: f"{100 * v:.1f}"),
             ("offset/dp", "offset_over_dp", 9, "{:.2f}".format), ("excl", "excluded", 5, str)]
     click.echo(_table(rows, cols))
-    _write_csv(rows, out / "floating.csv", ["boundary", "relativeweight", "dp", "particles", "steps", "wall_s", "Mpsteps_per_s",
-                                            "z_sph", "z_archimedes", "err_over_height", "offset_over_dp",
-                                            "excluded"])
+    _write_csv(rows, out / "floating.csv", ["boundary", "relativeweight", "dp", "particles", "steps", "wall_s",
+                                            "Mpsteps_per_s", "z_sph", "z_archimedes", "err_over_height",
+                                            "offset_over_dp", "excluded"])
     floating.plot(rows, out / "floating.png")
     click.echo(f"wrote {out / 'floating.csv'} and {out / 'floating.png'}")
 
