@@ -1,11 +1,12 @@
 """``<casedef><constantsdef>``: the physical constants of a case and GenCase's computed ones.
 
-Elements (DualSPHysics names, ``value`` attribute unless noted; ``auto="true"`` or a missing element means computed):
-``lattice bound= fluid=`` (1 cubic; bound 2, body-centred cubic, in 3D: :mod:`sphcli.gencase.nodes`),
+Elements (DualSPHysics names, ``value`` attribute unless noted; ``auto="true"`` or a missing element means
+computed): ``lattice bound= fluid=`` (1 cubic; bound 2, body-centred cubic, in 3D: :mod:`sphcli.gencase.nodes`),
 ``gravity x y z`` (0,0,-9.81), ``rhop0`` (1000), ``rhopgradient`` (2), ``hswl`` (auto), ``gamma`` (7),
 ``speedsystem`` (auto), ``coefsound`` (20), ``speedsound`` (auto), ``coefh`` (0.866025) or ``hdp`` (only one of the
-two), ``cflnumber`` (0.2), and the computed ``h``, ``b``, ``massbound``, ``massfluid`` (a user value with ``auto="false"`` overrides them, as in GenCase). ``eps`` is accepted
-and ignored: DualSPHysics deprecated it and its solver does not use it.
+two), ``cflnumber`` (0.2), and the computed ``h``, ``b``, ``massbound``, ``massfluid`` (a user value with
+``auto="false"`` overrides them, as in GenCase). ``eps`` is accepted and ignored: DualSPHysics deprecated it and its
+solver does not use it.
 
 Computed exactly as GenCase does (dim = 2 in 2D, 3 in 3D):
 
