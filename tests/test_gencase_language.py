@@ -342,3 +342,31 @@ def test_bcc_boundary_lattice_doubles_a_solid_box_and_leaves_the_fluid_cubic(tmp
     text2d = case_xml(BOX).replace('<constantsdef><hswl value="1" auto="false"/></constantsdef>', head_constants)
     with pytest.raises(CaseError, match="lattice bound=2 .* is for 3D cases"):
         load_case_def(write(tmp_path, text2d, "Two_Def.xml"))
+
+
+def test_gencase_copies_the_motion_series_so_the_run_finds_them_anywhere(tmp_path, monkeypatch):
+    """A case's mvfile series (07_WavemakerFile's piston movement) goes into OUT with the resolved case, so
+    ``sph run OUT`` started from any folder reads it (sph run looks beside the resolved case and in the working
+    folder, not beside the *_Def.xml)."""
+    import shutil
+    from sphcli.casedef import load_resolved_case
+    from sphcli.gencase.build import gencase
+    src = tmp_path / "src"
+    src.mkdir()
+    for f in ("CaseWavemaker2D_Def.xml", "CaseWavemaker2D_Piston_Movement.dat"):
+        shutil.copy2(DATA / f, src / f)
+    for f in DATA.glob("*.stl"):
+        shutil.copy2(f, src / f.name)
+    import warnings as _w
+    with _w.catch_warnings():
+        _w.simplefilter("ignore")
+        res = gencase(load_case_def(src / "CaseWavemaker2D_Def.xml"), tmp_path / "out")
+    copied = tmp_path / "out" / "CaseWavemaker2D_Piston_Movement.dat"
+    assert copied.read_bytes() == (src / "CaseWavemaker2D_Piston_Movement.dat").read_bytes()
+    assert copied in res.files
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    (src / "CaseWavemaker2D_Piston_Movement.dat").unlink()          # only OUT's copy is left
+    case = load_resolved_case(tmp_path / "out")
+    assert case.motion.objects                                      # the mvfile motion was read

@@ -267,6 +267,22 @@ def _publish_mode(paths) -> None:
             pass
 
 
+def _data_files(case_def: CaseDef) -> dict:
+    """The time-series files the case reads at run time (``<motion>`` mvfile/mvrotfile ``<file name>``,
+    ``<accinput><acctimesfile value>``), relative name -> the file beside the ``*_Def.xml``; gencase copies them
+    into OUT, so that the resolved case finds them beside it wherever ``sph run`` starts (absolute names and files
+    that do not exist are left to the run's own lookup and message)."""
+    from sphcli.casedef.xmlutil import is_active
+    root, base = case_def.root, case_def.path.parent
+    names = [e.get("name") for e in root.iterfind("casedef/motion//file") if is_active(e)]
+    names += [e.get("value") for e in root.iterfind("execution/special/accinputs//acctimesfile") if is_active(e)]
+    out = {}
+    for n in names:
+        if n and not Path(n).is_absolute() and (base / n).is_file():
+            out[n] = base / n
+    return out
+
+
 def gencase(case_def: CaseDef, outdir) -> GenResult:
     outdir = Path(outdir)
     if outdir.exists() and not outdir.is_dir():
@@ -302,12 +318,20 @@ def gencase(case_def: CaseDef, outdir) -> GenResult:
         for p, b in vtks.items():
             with atomic_path(p) as tmp:
                 tmp.write_bytes(b)
+        copied = []
+        for rel, src in _data_files(case_def).items():          # motion and acceleration series go along
+            dst = outdir / rel
+            if dst.resolve() != src.resolve():
+                dst.parent.mkdir(parents=True, exist_ok=True)
+                with atomic_path(dst) as tmp:
+                    tmp.write_bytes(src.read_bytes())
+                copied.append(dst)
         xml_path = outdir / f"{name}.xml"
         with atomic_path(xml_path) as tmp:        # last: its presence means the case is complete
             tmp.write_bytes(xml)
     except OSError as exc:
         raise UserError(f"cannot write to {outdir}: {exc.strerror or exc}") from None
-    files = [xml_path, h5, *vtks]
+    files = [xml_path, h5, *vtks, *copied]
     _publish_mode(files)
     return GenResult(name=name, outdir=outdir, xml_path=xml_path, particles_path=h5, vtk_paths=list(vtks),
                      data=data, constants=c, counts=data.counts, mkblocks=mkblocks, domain=domain,
