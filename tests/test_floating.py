@@ -184,3 +184,51 @@ def test_a_fast_body_bounds_the_time_step():
     sim, body = _scene("verlet", body_pts, fluid_pts, mass=3.0, gravity=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, -5.0))
     dt = sim.step()
     assert dt == pytest.approx(sim.cfg.cflnumber * sim.cfg.h / (10.0 * 5.0), rel=1e-12)
+
+
+def test_mdbc_normals_of_a_rotating_moving_object_turn_with_it():
+    # a prescribed rotation (a flap) with mDBC: the moving particles' normals turn by R(t), the fixed ones stay
+    from solver.features.motion import FluidView  # noqa: F401  (the provider protocol's view type)
+    w = 2.0
+    moving_pts = _box(0.0, 2.0, 4, 3)
+    fixed_pts = _box(0.0, 0.0, 4, 1)
+    fluid_pts = _box(2.5, -1.0, 6, 4)
+    pos = np.vstack([moving_pts, fixed_pts, fluid_pts])
+    nb_ = len(moving_pts) + len(fixed_pts)
+    c = moving_pts.mean(axis=0)
+
+    class Spin:
+        feedback = False
+
+        def step_start(self, t, dt, fluid):
+            pass
+
+        def motion(self, t):
+            return np.zeros((1, 3)), np.zeros((1, 3))
+
+        def rotation(self, t):
+            return rodrigues([0.0, w * t, 0.0])[None], c[None], np.array([[0.0, w, 0.0]])
+
+        def restart_state(self):
+            return {}
+
+        def load_restart_state(self, st, time):
+            pass
+
+    normals = np.zeros_like(pos)
+    normals[:nb_] = [0.6, 0.0, 0.8]
+    obj = np.full(len(pos), -1)
+    obj[:len(moving_pts)] = 0
+    cfg = _cfg("symplectic", [], gravity=(0.0, 0.0, 0.0), boundary="mdbc")
+    sim = Simulation(cfg, pos, np.zeros_like(pos), np.full(len(pos), RHO0), np.arange(len(pos)),
+                     np.arange(len(pos)) < nb_, moving_obj=obj, motion=Spin(), normals=normals,
+                     bdist=np.full(len(pos), 0.5 * DP))
+    for _ in range(40):
+        sim.step()
+    sim.sync_motion()
+    rows = np.arange(sim.nbound)
+    moving = sim.bound_obj[rows] >= 0
+    expect = np.array([0.6, 0.0, 0.8]) @ rodrigues([0.0, w * sim.time, 0.0]).T
+    np.testing.assert_allclose(sim.bound_normal[rows[moving]], np.tile(expect, (moving.sum(), 1)), atol=1e-12)
+    np.testing.assert_array_equal(sim.bound_normal[rows[~moving]], np.tile([0.6, 0.0, 0.8], ((~moving).sum(), 1)))
+    assert w * sim.time > 0.05

@@ -52,8 +52,8 @@ Periodic scenes: the ghost node of a wall particle near a periodic side sees the
 windows of the pair loops; a ghost beyond the side is first brought back into the period).
 
 Arrays (boundary block, matched by id on a resume): ``bound_normal`` (nbound, 3) and ``bound_bdist`` (nbound,), from
-the constructor's ``normals`` / ``bdist`` (gencase); they follow the boundary sort (moving particles translate, so
-their normal is unchanged). The kernel is the backend's ``mdbc_density`` (CPU: :mod:`solver.backends.cpu.mdbc`),
+the constructor's ``normals`` / ``bdist`` (gencase); they follow the boundary sort; the motion feature turns the
+normals of rotating objects (flaps) and the floating feature those of floating bodies. The kernel is the backend's ``mdbc_density`` (CPU: :mod:`solver.backends.cpu.mdbc`),
 compiled per :class:`solver.config.Choices` and only built for mDBC scenes; ``cfg.extra`` may set ``mdbc_det_limit``
 and ``mdbc_sum_limit``.
 """

@@ -263,7 +263,8 @@ class FloatingBodies(Feature):
         s = np.asarray(s, dtype=float).reshape(len(self.bodies), len(STATE_COLUMNS))
         self.centre, self.vel, self.omega = s[:, 0:3].copy(), s[:, 3:6].copy(), s[:, 6:9].copy()
         self.rot = s[:, 9:18].reshape(-1, 3, 3).copy()
-        self._normal_rot = np.tile(np.eye(3), (len(self.bodies), 1, 1))   # mDBC's normals come back as at t = 0
+        # mDBC's normals are not in the restart record: they stay as they are in memory, at _normal_rot (the
+        # start's in a new process), and _place turns them to the restored rotation
         self._place(sim)
 
     def diagnostics(self, sim) -> dict:

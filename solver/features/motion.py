@@ -8,10 +8,11 @@ placed, before each interaction at time t, at
 
 with (D, V) the provider's displacement and velocity of each object; a provider whose objects rotate (flap paddles)
 also gives, through ``rotation(t)``, a rotation R_k about a centre c_k and the angular velocity w_k:
-x_i = c_k + R_k (x_i(0) - c_k) + D_k, v_i = V_k + w_k x (x_i - c_k - D_k). Then the boundary block is re-sorted. The
-velocity is prescribed (DBC and mDBC SlipMode 1 take it as the wall velocity), the density is the boundary model's.
-A moving particle that leaves the domain stops the run. Arrays (boundary block, matched by id on a resume):
-``bound_obj`` (object index) and ``bound_pos0`` (initial position). A scene without moving particles has none.
+x_i = c_k + R_k (x_i(0) - c_k) + D_k, v_i = V_k + w_k x (x_i - c_k - D_k); with mDBC their normals turn by R_k
+too. Then the boundary block is re-sorted. The velocity is prescribed (DBC and mDBC SlipMode 1 take it as the wall
+velocity), the density is the boundary model's. A moving particle that leaves the domain stops the run. Arrays
+(boundary block, matched by id on a resume): ``bound_obj`` (object index) and ``bound_pos0`` (initial position). A
+scene without moving particles has none.
 
 The provider (:class:`MotionProvider`) never reads the solver's state: the solver calls ``step_start`` once at the
 start of each step with the time, the dt of the step that is starting and a read-only :class:`FluidView`; then
@@ -79,6 +80,7 @@ class MovingBoundaries(Feature):
         self.nobj = int(obj.max()) + 1
         self.provider = provider
         self.dt_resume = 0.0        # Verlet: the last dt before a resume (the first step's dt estimate)
+        self._normal_rot = None     # mDBC with rotating objects: the rotation their normals are at
 
     @classmethod
     def build(cls, sim, inputs):
@@ -131,15 +133,31 @@ class MovingBoundaries(Feature):
             sim.backend.rigid_translation(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel, nb_)
         else:
             R, centre, omega = (np.ascontiguousarray(x, dtype=np.float64) for x in rot)
-            sim.backend.rigid_motion(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel,
-                                     R.reshape(self.nobj, 3, 3), centre.reshape(self.nobj, 3),
-                                     omega.reshape(self.nobj, 3), nb_)
+            R = R.reshape(self.nobj, 3, 3)
+            sim.backend.rigid_motion(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel, R,
+                                     centre.reshape(self.nobj, 3), omega.reshape(self.nobj, 3), nb_)
+            if "bound_normal" in a:
+                self._turn_normals(a, R)
         sim.backend.cells(sim.pos, 0, nb_, sim.g, sim.cell)
         out = sim.cell[:nb_] == sim.grid.ncells
         if np.any(out):
             bad = np.nonzero(out)[0]
             sim.fail("boundary", f"{len(bad)} moving boundary particle(s) left the domain", bad)
         sim.sort_boundary()
+
+    def _turn_normals(self, a, R):
+        """mDBC: the normals of rotating objects turn with them, by the rotation since they were last set (they are
+        not in the restart record, so in memory they are always at ``_normal_rot``: the start's in a new process)."""
+        if self._normal_rot is None:
+            self._normal_rot = np.tile(np.eye(3), (self.nobj, 1, 1))
+        if np.array_equal(R, self._normal_rot):
+            return
+        turn = R @ np.transpose(self._normal_rot, (0, 2, 1))
+        obj = a["bound_obj"]
+        rows = np.nonzero(obj >= 0)[0]
+        n = a["bound_normal"]
+        n[rows] = np.einsum("rij,rj->ri", turn[obj[rows]], n[rows])
+        self._normal_rot = R.copy()
 
     # ------------------------------------------------------------------ restart, diagnostics
     def restart_state(self, sim) -> dict:
