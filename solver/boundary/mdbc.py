@@ -67,6 +67,19 @@ DET_LIMIT = 1e-3
 NO_MOTION = np.empty(0, np.int64)     # bound_obj of a scene without moving boundaries
 
 
+def turn_normals(normal, obj, rot, rot_now):
+    """Turn the normals of the rows of each rigid object k (``obj[row] == k``; -1: not moved) from the rotation
+    ``rot_now[k]`` they are at to ``rot[k]`` (both (nobj, 3, 3), since the start), in place; returns the rotation
+    they are at now (``rot`` copied). Moving and floating objects call it: the normals are not in the restart
+    record, so in memory they are always at the rotation the caller last gave (the start's in a new process)."""
+    if np.array_equal(rot, rot_now):
+        return rot_now
+    turn = rot @ np.transpose(rot_now, (0, 2, 1))
+    rows = np.nonzero(obj >= 0)[0]
+    normal[rows] = np.einsum("rij,rj->ri", turn[obj[rows]], normal[rows])
+    return rot.copy()
+
+
 def check_normals(normal, bdist, nbound: int) -> None:
     """ValueError unless the boundary normals are finite, of the right shape and the distances are >= 0."""
     if normal.shape != (nbound, 3) or bdist.shape != (nbound,):

@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from solver.boundary.mdbc import turn_normals
 from solver.features.base import ArraySpec, Feature
 
 #: the columns of a body's row in ``floating_state`` (restart) and :meth:`FloatingBodies.bodies_table`
@@ -220,13 +221,8 @@ class FloatingBodies(Feature):
     def _place(self, sim):
         """Put the body particles where the bodies are, with their rigid velocities; re-sort the boundary block."""
         a, nb_ = sim.arrays, sim.nbound
-        if "bound_normal" in a and not np.array_equal(self.rot, self._normal_rot):
-            # mDBC: the normals turn with their body (by the rotation since they were last set)
-            turn = self.rot @ np.transpose(self._normal_rot, (0, 2, 1))
-            rows = np.nonzero(a["float_body"] >= 0)[0]
-            n = a["bound_normal"]
-            n[rows] = np.einsum("rij,rj->ri", turn[a["float_body"][rows]], n[rows])
-            self._normal_rot = self.rot.copy()
+        if "bound_normal" in a:          # mDBC: the normals turn with their body
+            self._normal_rot = turn_normals(a["bound_normal"], a["float_body"], self.rot, self._normal_rot)
         sim.backend.rigid_motion(sim.pos, sim.vel, a["float_pos0"], a["float_body"], self.centre - self.centre0,
                                  self.vel, np.ascontiguousarray(self.rot), self.centre0, self.omega, nb_)
         sim.backend.cells(sim.pos, 0, nb_, sim.g, sim.cell)

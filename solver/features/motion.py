@@ -26,6 +26,7 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from solver.boundary.mdbc import turn_normals
 from solver.features.base import ArraySpec, Feature
 
 
@@ -136,28 +137,16 @@ class MovingBoundaries(Feature):
             R = R.reshape(self.nobj, 3, 3)
             sim.backend.rigid_motion(sim.pos, sim.vel, a["bound_pos0"], a["bound_obj"], disp, vel, R,
                                      centre.reshape(self.nobj, 3), omega.reshape(self.nobj, 3), nb_)
-            if "bound_normal" in a:
-                self._turn_normals(a, R)
+            if "bound_normal" in a:      # mDBC: the normals of rotating objects turn with them
+                if self._normal_rot is None:
+                    self._normal_rot = np.tile(np.eye(3), (self.nobj, 1, 1))
+                self._normal_rot = turn_normals(a["bound_normal"], a["bound_obj"], R, self._normal_rot)
         sim.backend.cells(sim.pos, 0, nb_, sim.g, sim.cell)
         out = sim.cell[:nb_] == sim.grid.ncells
         if np.any(out):
             bad = np.nonzero(out)[0]
             sim.fail("boundary", f"{len(bad)} moving boundary particle(s) left the domain", bad)
         sim.sort_boundary()
-
-    def _turn_normals(self, a, R):
-        """mDBC: the normals of rotating objects turn with them, by the rotation since they were last set (they are
-        not in the restart record, so in memory they are always at ``_normal_rot``: the start's in a new process)."""
-        if self._normal_rot is None:
-            self._normal_rot = np.tile(np.eye(3), (self.nobj, 1, 1))
-        if np.array_equal(R, self._normal_rot):
-            return
-        turn = R @ np.transpose(self._normal_rot, (0, 2, 1))
-        obj = a["bound_obj"]
-        rows = np.nonzero(obj >= 0)[0]
-        n = a["bound_normal"]
-        n[rows] = np.einsum("rij,rj->ri", turn[obj[rows]], n[rows])
-        self._normal_rot = R.copy()
 
     # ------------------------------------------------------------------ restart, diagnostics
     def restart_state(self, sim) -> dict:
