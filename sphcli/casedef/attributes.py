@@ -91,6 +91,16 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     **{f"{t}/drawrotate": {"angx", "angy", "angz"} for t in ("drawfilestl", "drawfileply", "drawfilevtk")},
     **{f"{t}/layers": {"vdp"} for t in ("drawfilestl", "drawfileply", "drawfilevtk")},
     "drawfilevtk/polyselec": set(),
+    # a bed from x y z soundings (sphcli.gencase.draw_bathymetry)
+    "mainlist/drawbathymetry": set(), "drawbathymetry/zpoints": {"file"}, "zpoints/move": XYZ,
+    "zpoints/rotate": {"angx", "angy", "angz"}, "zpoints/scale": XYZ, "zpoints/selection": set(),
+    "selection/point": {"x", "y"}, "selection/size": {"x", "y"}, "drawbathymetry/grid": {"dp"},
+    "grid/initdomain": set(), "initdomain/point": {"x", "y"}, "initdomain/size": {"x", "y"}, "grid/expands": set(),
+    **{f"expands/{s}": {"size", "z", "size2", "z2"} for s in ("xmin", "xmax", "ymin", "ymax")},
+    "grid/periodicy": {"rampwidth", "flatwidth"}, "grid/finalmove": XYZ,
+    "drawbathymetry/savepoints": VALUE, "drawbathymetry/savegrid": VALUE,
+    "mainlist/redrawnear": {"targettp", "targetmk", "bordertp", "bordermk", "times"}, "redrawnear/dirfilter": set(),
+    "mainlist/redraw": {"mkbound", "mkfluid"},
     # normals (mDBC)
     "casedef/normals": {"active"},
     "norgeometry/geometryfile": {"file", "fluidside"}, "normals/geometryfile": {"file", "fluidside"},

@@ -15,6 +15,7 @@ Implemented here (DualSPHysics element -> handler):
   current transformation, applied to every later draw command (GenCase's matrix: a later ``move``/``rotate`` acts
   on the object before the earlier ones). Boxes and fills take translations only; shapes and mesh files take any.
 * ``drawprism``, ``drawsphere``, ``drawcylinder``, ``drawpoint``, ``drawpoints``: :mod:`sphcli.gencase.draw_prims`.
+* ``drawbathymetry`` (a bed from x y z soundings), ``redrawnear``, ``redraw``: :mod:`sphcli.gencase.draw_bathymetry`.
 * ``drawbox``: ``<boxfill>`` ``solid`` | ``all`` | a ``|`` list of faces (bottom top left right front back:
   z-min z-max x-min x-max y-min y-max); ``<point/>`` and ``<size/>`` or ``<endpoint/>``; ``<layers vdp="0,1,2"/>``.
 * ``fillbox x y z`` (the seed) with ``<modefill>void</modefill>``, ``<point/>`` and ``<size/>``/``<endpoint/>``.
@@ -85,7 +86,8 @@ NOT_SUPPORTED = {
     "matrixstore", "matrixrestore",
 }
 PLUGIN_MODULES: list[str] = ["sphcli.gencase.draw_mesh",    # drawfilestl / drawfileply / drawfilevtk
-                              "sphcli.gencase.draw_prims"]   # drawprism / drawsphere / drawcylinder / drawpoint(s)
+                              "sphcli.gencase.draw_prims",   # drawprism / drawsphere / drawcylinder / drawpoint(s)
+                              "sphcli.gencase.draw_bathymetry"]   # drawbathymetry / redrawnear / redraw
 
 # box faces by their boxfill name: (axis, side), side 0 the low end of the axis, 1 the high end
 FACES = {"bottom": (2, 0), "top": (2, 1), "left": (0, 0), "right": (0, 1), "front": (1, 0), "back": (1, 1)}
@@ -103,11 +105,14 @@ def register(name: str):
 class Paints(list):
     """The paints of the mainlist (one dict each: line, tag, mk, keys, shape), in order; ``shapeouts`` holds the
     ``<shapeout>`` requests, each (element line, file name, the shapes to write, the shape modes), which
-    :func:`sphcli.gencase.build.gencase` writes with the other files (they travel with ``CaseDef.draw_shapes``)."""
+    :func:`sphcli.gencase.build.gencase` writes with the other files (they travel with ``CaseDef.draw_shapes``);
+    ``files`` other VTK files a command asked for ({name after ``<Case>_``: bytes}, e.g. drawbathymetry's
+    ``savegrid``)."""
 
     def __init__(self, *args):
         super().__init__(*args)
         self.shapeouts: list = []
+        self.files: dict = {}
 
 
 @dataclass

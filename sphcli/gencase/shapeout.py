@@ -71,4 +71,6 @@ def shape_files(case_name: str, paints) -> dict:
     files = {}
     for line, name, shapes, _modes in getattr(paints, "shapeouts", []):
         files[f"{case_name}_{name}_Actual.vtk"] = polydata(f"{case_name} shapes of <shapeout> line {line}", shapes)
+    for name, data in getattr(paints, "files", {}).items():      # e.g. drawbathymetry's savepoints / savegrid
+        files[f"{case_name}_{name}"] = data
     return files
