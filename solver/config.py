@@ -30,6 +30,7 @@ class Choices:
     step: str = "verlet"            # "verlet" | "symplectic"
     cell_div: int = 2               # cells of size 2h/cell_div: 1 (2h) or 2 (h, the default: fewer distance checks)
     periodic: tuple = (False, False, False)   # periodic axes x, y (z is not supported): the pair loop's wrap windows
+    periodic_incz: bool = False     # a z offset across a periodic side (XPeriodicIncZ / YPeriodicIncZ != 0)
     shifting: str = "none"          # "none" | "nobound" | "nofixed" | "full" (DualSPHysics's Shifting 0-3)
     slip: str = "dbc"               # mDBC boundary velocity: "dbc" (SlipMode 1, prescribed) | "noslip" (2)
 
@@ -98,6 +99,8 @@ class SolverConfig:
     floatings: tuple = ()         # solver.features.floating.FloatingBody, one per body (none: no feature)
     ftpause: float = 0.0          # FtPause: the floating bodies are held until this time
     period: tuple = (0.0, 0.0, 0.0)   # periodic lengths (choices.periodic axes); domain_min + period is the far side
+    period_incz: tuple = (0.0, 0.0)   # z offsets across the x and y sides (DualSPHysics's XPeriodicIncZ, YPeriodicIncZ):
+    #                                   a particle leaving through the far side comes back at the near one this much higher
     shift_coef: float = -2.0      # ShiftCoef (Lind et al. 2012's A, negative: down the concentration gradient)
     shift_tfs: float = 0.0        # ShiftTFS: free-surface threshold of div(r) (0: no free-surface detection)
     extra: dict = field(default_factory=dict)

@@ -29,22 +29,24 @@ class Grid:
     cell_div: int      # neighbour reach in cells: 1 for 2h cells, 2 for h cells
     dim: int
     period: tuple = (0.0, 0.0, 0.0)   # periodic length per axis (0: not periodic); the domain is [min, min + L)
+    period_incz: tuple = (0.0, 0.0)   # z offset across the x and y periodic sides (XPeriodicIncZ, YPeriodicIncZ)
 
     @classmethod
     def build(cls, domain_min, domain_max, cell_size: float, cell_div: int, dim: int,
-              period=(0.0, 0.0, 0.0)) -> "Grid":
+              period=(0.0, 0.0, 0.0), period_incz=(0.0, 0.0)) -> "Grid":
         n = [max(1, int(math.floor((domain_max[a] - domain_min[a]) / cell_size)) + 1) for a in range(3)]
         if dim == 2:
             n[1] = 1
         return cls(float(domain_min[0]), float(domain_min[1]), float(domain_min[2]), float(cell_size),
-                   n[0], n[1], n[2], cell_div, dim, tuple(float(p) for p in period))
+                   n[0], n[1], n[2], cell_div, dim, tuple(float(p) for p in period),
+                   tuple(float(p) for p in period_incz))
 
     @property
     def ncells(self) -> int:
         return self.ncx * self.ncy * self.ncz
 
     def args(self):
-        """The grid as the tuple the compiled loops take: (xmin, ymin, zmin, 1/cell size, ncx, ncy, ncz, Lx, Ly, Lz),
-        L the periodic lengths (0: not periodic)."""
+        """The grid as the tuple the compiled loops take: (xmin, ymin, zmin, 1/cell size, ncx, ncy, ncz, Lx, Ly, Lz,
+        IncZ across x, IncZ across y), L the periodic lengths (0: not periodic)."""
         return (self.xmin, self.ymin, self.zmin, 1.0 / self.cell_size, self.ncx, self.ncy, self.ncz,
-                self.period[0], self.period[1], self.period[2])
+                self.period[0], self.period[1], self.period[2], self.period_incz[0], self.period_incz[1])

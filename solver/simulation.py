@@ -106,7 +106,12 @@ class Simulation:
         self.C = cfg.constants()
         self.backend = make_backend(self.ch, backend)
         period = tuple(cfg.period[a] if self.ch.periodic[a] else 0.0 for a in range(3))
-        self.grid = Grid.build(cfg.domain_min, cfg.domain_max, cfg.cell_size, self.ch.cell_div, self.ch.dim, period)
+        incz = tuple(cfg.period_incz[a] if self.ch.periodic[a] else 0.0 for a in range(2))
+        if any(incz) and not self.ch.periodic_incz:
+            raise ValueError("a periodic z offset (period_incz) needs choices.periodic_incz (the pair loop's "
+                             "compile-time flag)")
+        self.grid = Grid.build(cfg.domain_min, cfg.domain_max, cfg.cell_size, self.ch.cell_div, self.ch.dim, period,
+                               incz)
         for a, n_a in enumerate((self.grid.ncx, self.grid.ncy, self.grid.ncz)):
             if period[a] > 0 and n_a < periodic_cells_needed(self.ch.cell_div):
                 raise ValueError(f"periodic axis {'xyz'[a]}: {period[a]:g} m is {n_a} cells of {cfg.cell_size:g} m; "

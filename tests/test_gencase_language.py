@@ -142,14 +142,16 @@ def test_dsph_dambreak2d_matches_gencase_counts(tmp_path):
 # GenCase 5.0's lattice rules (sphcli.gencase.nodes) and face band (lattice.FACE_BAND) against its counts for more of
 # the tutorial set: boxes off the lattice and no pointref (3D dam break), fillbox's whole-cell rule (piston wall),
 # drawprism beaches in face and masked modes (piston beach, solitary wave), an STL structure without autofill
-# (wavemaker 2D), a sphere and accinputs with angular accelerations (external forces). Tolerance per mk: 0, except the wavemaker 2D where one node at the structure's foot is the tank
+# (wavemaker 2D), a sphere and accinputs with angular accelerations (external forces), drawbeach and fillvoidpoint
+# (periodicity). Tolerance per mk: 0, except the wavemaker 2D where one node at the structure's foot is the tank
 # floor's in ours and the structure's in GenCase (total equal).
 TUTORIALS = [("main/01_DamBreak/CaseDambreak_Def.xml", 0),
              ("main/04_ExternalForces/CaseForces_Def.xml", 0),
              ("main/09_WavesPiston/CasePistonBeach_REG_Def.xml", 0),
              ("main/10_WavesPistonAWAS/CasePistonWallAWAS_REG_Def.xml", 0),
              ("main/16_SolitaryWaves/CaseSolitaryWave_KdV_Def.xml", 0),
-             ("main/07_WavemakerFile/CaseWavemaker2D_Def.xml", 1)]
+             ("main/07_WavemakerFile/CaseWavemaker2D_Def.xml", 1),
+             ("main/02_Periodicity/CasePeriodicity_Def.xml", 0)]      # drawbeach outlines, fillvoidpoint
 
 
 @pytest.mark.parametrize("case, tol", TUTORIALS, ids=[Path(c).stem for c, _ in TUTORIALS])
@@ -276,7 +278,7 @@ def test_unsupported_shape_modes_and_commands_are_named(tmp_path):
     case = load_case_def(write(tmp_path, case_xml('<setshapemode>real | dp | bound</setshapemode>' + BOX5 +
                                                   '<shapeout file=""/>')))
     assert any("dp and bound" in w and "not written" in w for w in case.warnings)
-    for elem in ("drawellipsoid", "scale", "matrixpush", "drawbathymetry", "redraw"):
+    for elem in ("drawellipsoid", "scale", "matrixpush", "setmknextbound", "setdrawnear"):
         with pytest.raises(NotSupportedError, match=f"{elem} is not supported yet"):
             load_case_def(write(tmp_path, case_xml(BOX5 + f"<{elem}/>")))
 

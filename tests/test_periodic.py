@@ -134,3 +134,94 @@ def test_poiseuille_with_mdbc_noslip_walls(tmp_path):
                 * math.exp(-n * n * math.pi ** 2 * NU * d.time / width ** 2)
         err = np.abs(prof - exact).max() / umax
         assert err < 0.03, (d.time, err)
+
+
+# --------------------------------------------------------------------------------------- a z offset (XPeriodicIncZ)
+
+DPS, NS, MS, ROWS = 0.01, 40, 6, 10      # stripe: 40 columns per period, dropping 6 rows per period, 10 rows deep
+
+
+def _stripe(i0, i1):
+    """A sloping layer of lattice nodes, {(i, k): 0 <= k + floor(i MS / NS) < ROWS}: unchanged by (i, k) ->
+    (i + NS, k - MS), so one period of it, periodic in x with IncZ = MS dp, is the endless layer."""
+    ik = np.array([(i, k - (i * MS) // NS) for i in range(i0, i1) for k in range(ROWS)])
+    phase = 2 * np.pi * (ik[:, 0] % NS) / NS
+    depth = ik[:, 1] + (ik[:, 0] * MS) // NS            # the row within the layer: the same for every copy
+    pos = np.column_stack([ik[:, 0] * DPS, np.zeros(len(ik)), ik[:, 1] * DPS])
+    vel = np.column_stack([0.05 * np.sin(phase) + 0.01 * depth, np.zeros(len(ik)), 0.03 * np.cos(phase)])
+    rho = 1000.0 + 1.5 * np.sin(phase + 0.4 * depth)
+    return ik, pos, vel, rho
+
+
+def _incz_cfg(periodic: bool, zmin: float, zmax: float, vel_only=False):
+    from solver.config import Choices, SolverConfig
+    h = 1.3 * np.sqrt(2) * DPS
+    c0 = 10.0
+    lo, hi = ((-0.5 * DPS, 0.0, zmin), (-0.5 * DPS + NS * DPS, 0.0, zmax)) if periodic else \
+        ((-1.5 * NS * DPS, 0.0, zmin - 1), (3.0 * NS * DPS, 0.0, zmax + 1))
+    return SolverConfig(choices=Choices(dim=2, step="symplectic", ddt="fourtakas", periodic=(periodic, False, False),
+                                        periodic_incz=periodic),
+                        dp=DPS, h=h, c0=c0, rhop0=1000.0, gamma=7.0, b=c0 ** 2 * 1000 / 7, gravity=(0.0, 0.0, 0.0),
+                        massfluid=1000 * DPS ** 2, massbound=1000 * DPS ** 2, domain_min=lo, domain_max=hi,
+                        period=(NS * DPS if periodic else 0.0, 0.0, 0.0),
+                        period_incz=(MS * DPS if periodic else 0.0, 0.0))
+
+
+def test_incz_pair_loop_equals_the_unrolled_layer():
+    """XPeriodicIncZ: one period of a sloping layer, periodic in x with the z offset, gets the same accelerations
+    and density rates (pressure, artificial viscosity, Fourtakas DDT) as the middle copy of three unrolled copies
+    without periodicity: the wrapped windows find the neighbours IncZ lower/higher and shift dz by it. Without the
+    offset the seam particles are far from their neighbours and differ by order one."""
+    from solver.simulation import Simulation
+    out = {}
+    for periodic, (i0, i1) in ((True, (0, NS)), (False, (-NS, 2 * NS))):
+        ik, pos, vel, rho = _stripe(i0, i1)
+        sim = Simulation(_incz_cfg(periodic, pos[:, 2].min() - 0.1, pos[:, 2].max() + 0.1), pos, vel, rho,
+                         np.arange(len(pos)), np.zeros(len(pos), bool))
+        sim._interact(step_start=True)
+        order = np.asarray(sim.idp[:sim.n])
+        out[periodic] = {tuple(ik[o]): (sim.ace[r].copy(), float(sim.ar[r])) for r, o in enumerate(order)}
+    per, unrolled = out[True], out[False]
+    scale = max(np.abs(a).max() for a, _ in per.values())
+    rscale = max(abs(r) for _, r in per.values())
+    assert scale > 0.1 and rscale > 1.0             # the layer is not at rest: the comparison has teeth
+    seam = [key for key in per if key[0] < 3 or key[0] > NS - 4]
+    assert len(seam) >= 60
+    for key, (ace, ar) in per.items():
+        np.testing.assert_allclose(ace, unrolled[key][0], atol=1e-9 * scale)
+        assert abs(ar - unrolled[key][1]) <= 1e-9 * rscale
+
+
+def test_incz_particle_leaving_the_far_side_comes_back_higher():
+    """A layer in uniform motion (u = 0.5 m/s, no gravity, no forces in a uniform flow) crosses the far x side for
+    0.3 s (several dp per particle): every particle is at its start moved by u t, brought back by whole periods,
+    each period IncZ higher (DualSPHysics adds PeriXinc = (-Lx, 0, IncZ) at the outer limit)."""
+    from solver.simulation import Simulation
+    ik, pos, vel, rho = _stripe(0, NS)
+    vel = np.tile([0.5, 0.0, 0.0], (len(pos), 1))
+    zmin, zmax = pos[:, 2].min() - 0.1, pos[:, 2].max() + MS * DPS + 0.1
+    sim = Simulation(_incz_cfg(True, zmin, zmax), pos, vel, np.full(len(pos), 1000.0), np.arange(len(pos)),
+                     np.zeros(len(pos), bool))
+    while sim.time < 0.3:
+        sim.step()
+    idp = np.asarray(sim.idp[:sim.n])
+    x = pos[idp, 0] + 0.5 * sim.time
+    lo, period = -0.5 * DPS, NS * DPS
+    wraps = np.floor((x - lo) / period)
+    assert sim.n == len(pos) and wraps.max() >= 1              # some did cross
+    np.testing.assert_allclose(sim.pos[:sim.n, 0], x - wraps * period, atol=1e-9)
+    np.testing.assert_allclose(sim.pos[:sim.n, 2], pos[idp, 2] + wraps * MS * DPS, atol=1e-9)
+    np.testing.assert_allclose(sim.vel[:sim.n, 0], 0.5, atol=1e-9)
+
+
+def test_post_tools_see_the_images_with_the_z_offset():
+    """sph measure / in-run gauges (sphcli.measure.kernel.periodic_images): a particle within reach of the near x
+    side is also seen beyond the far side IncZ lower; one near the far side beyond the near side IncZ higher."""
+    from sphcli.measure.kernel import periodic_images
+    pos = np.array([[0.01, 0.0, 0.2], [0.39, 0.0, 0.0], [0.2, 0.0, 0.1]])
+    src, shift = periodic_images(pos, {"periodic_lo": (0.0, 0.0, 0.0), "period": (0.4, 0.0, 0.0),
+                                       "period_incz": (0.06, 0.0)}, 0.03)
+    images = {int(s): tuple(pos[s] + d) for s, d in zip(src, shift)}
+    assert set(images) == {0, 1}
+    np.testing.assert_allclose(images[0], (0.41, 0.0, 0.14))
+    np.testing.assert_allclose(images[1], (-0.01, 0.0, 0.06))

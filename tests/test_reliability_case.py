@@ -251,8 +251,8 @@ def test_every_template_passes_the_attribute_check(path):
 @pytest.mark.parametrize("path", _templates(), ids=lambda p: p.name)
 def test_every_template_element_has_an_attribute_entry(path):
     from sphcli.casedef.attributes import FREE, GENERATED, element_key
-    from sphcli.casedef.xmlutil import is_active
-    root = etree.parse(str(path)).getroot()
+    from sphcli.casedef.xmlutil import is_active, parse_xml
+    root = parse_xml(path).getroot()       # leniently: DualSPHysics's own files need TinyXML's leniency
     missing = set()
     for e in root.iter():
         chain = [e, *e.iterancestors()]

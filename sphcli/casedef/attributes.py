@@ -79,6 +79,7 @@ ACCEPTED: dict[str, frozenset] = {k: frozenset(v) for k, v in {
     "fillbox/modefill": set(),
     # solid primitives, transforms and shape files (sphcli.gencase.draw_prims, sphcli.gencase.draw)
     "mainlist/drawprism": {"mask"}, "drawprism/point": XYZ,
+    "mainlist/drawbeach": {"mask"}, "drawbeach/point": XYZ, "mainlist/fillvoidpoint": XYZ,
     "mainlist/drawsphere": {"radius"}, "drawsphere/point": XYZ,
     "mainlist/drawcylinder": {"radius", "mask"}, "drawcylinder/point": XYZ,
     "mainlist/drawpoint": XYZ, "mainlist/drawpoints": set(), "drawpoints/point": XYZ,

@@ -183,8 +183,8 @@ PERIODIC_KEYS = ("XPeriodicIncY", "XPeriodicIncZ", "YPeriodicIncX", "YPeriodicIn
 
 def _not_supported(values: dict, elems: dict, ctx: Ctx) -> None:
     """Parameters whose DualSPHysics meaning sphcli does not implement yet, refused by name when they would change
-    the run (never ignored): periodic boundaries in z or with an Inc offset, NoPenetration, ViscoTime, DtFixedFile,
-    IncZ."""
+    the run (never ignored): periodic boundaries in z or with an offset along the other horizontal axis
+    (XPeriodicIncY, YPeriodicIncX), NoPenetration, ViscoTime, DtFixedFile, IncZ."""
     from sphcli.errors import NotSupportedError
     for key in PERIODIC_KEYS:
         if key not in elems:
@@ -192,9 +192,10 @@ def _not_supported(values: dict, elems: dict, ctx: Ctx) -> None:
         if key in PERIODIC_AXIS_KEYS[2]:
             raise ctx.error(elems[key], f"parameter {key}: periodic boundaries in z are not supported yet (x and y "
                                         f"are)", NotSupportedError)
-        if values[key] != 0.0 and "Inc" in key:
+        if values[key] != 0.0 and key in ("XPeriodicIncY", "YPeriodicIncX"):
             raise ctx.error(elems[key], f"parameter {key} = {values[key]:g}: periodic boundaries with an offset "
-                                        f"across them (Inc) are not supported yet; only 0", NotSupportedError)
+                                        f"along the other horizontal axis are not supported yet (only 0; a z "
+                                        f"offset, XPeriodicIncZ / YPeriodicIncZ, is)", NotSupportedError)
     checks = (("NoPenetration", lambda v: bool(v), "the mDBC no-penetration correction"),
               ("BoundaryMethod", lambda v: int(v) != 1, "BoundaryMethod 2 (ghost-particle boundaries, Adami et al. "
                                                         "2012)"),

@@ -18,7 +18,8 @@ Implemented here (DualSPHysics element -> handler):
 * ``drawbathymetry`` (a bed from x y z soundings), ``redrawnear``, ``redraw``: :mod:`sphcli.gencase.draw_bathymetry`.
 * ``drawbox``: ``<boxfill>`` ``solid`` | ``all`` | a ``|`` list of faces (bottom top left right front back:
   z-min z-max x-min x-max y-min y-max); ``<point/>`` and ``<size/>`` or ``<endpoint/>``; ``<layers vdp="0,1,2"/>``.
-* ``fillbox x y z`` (the seed) with ``<modefill>void</modefill>``, ``<point/>`` and ``<size/>``/``<endpoint/>``.
+* ``fillbox x y z`` (the seed) with ``<modefill>void</modefill>``, ``<point/>`` and ``<size/>``/``<endpoint/>``;
+  ``fillvoidpoint x y z``: the same flood fill over the whole domain (:mod:`sphcli.gencase.draw_prims`).
 
 Lattice rule (DualSPHysics's): each command sets the lattice nodes it covers to the current mk; a later command
 replaces what an earlier one put at the same node. Faces that do not lie on a lattice plane snap to the nearest one.
@@ -482,8 +483,6 @@ def _drawbox(elem, state: DrawState):
 
 @register("fillbox")
 def _fillbox(elem, state: DrawState):
-    from scipy import ndimage
-
     ctx, lat = state.ctx, state.lattice
     ctx.check_children(elem, {"modefill", "point", "size", "endpoint"})
     if state.skips_fluid:           # a fluid fill on the bcc boundary lattice: nothing to draw
@@ -497,11 +496,20 @@ def _fillbox(elem, state: DrawState):
     if state.transformed:
         seed = tuple(np.asarray(seed) + state.translation_only(elem))
     ranges = [lat.cell_range(a, lo[a], hi[a]) for a in range(3)]      # GenCase: whole cells inside the box
+    flood_fill(elem, state, seed, ranges, "fillbox")
+
+
+def flood_fill(elem, state: DrawState, seed, ranges, what: str) -> None:
+    """Paint the void nodes face-connected to the node nearest ``seed`` inside the index box ``ranges`` (drawn
+    nodes are walls) with the current mk: ``fillbox`` and ``fillvoidpoint``."""
+    from scipy import ndimage
+
+    ctx, lat = state.ctx, state.lattice
     sijk = lat.node_index(seed)
-    inside = all(ranges[a][0] <= sijk[a] <= ranges[a][1] for a in range(3))
-    if not inside:
-        raise ctx.error(elem, f"fillbox seed ({seed[0]:g}, {seed[1]:g}, {seed[2]:g}) is outside the fillbox "
-                              f"box (or the domain): no void region to fill")
+    if not all(ranges[a][0] <= sijk[a] <= ranges[a][1] for a in range(3)):
+        where = "the fillbox box (or the domain)" if what == "fillbox" else "the domain"
+        raise ctx.error(elem, f"{what} seed ({seed[0]:g}, {seed[1]:g}, {seed[2]:g}) is outside {where}: no void "
+                              f"region to fill")
     shape = tuple(b - a + 1 for a, b in ranges)
     _check_budget(elem, state, _nodes_in(ranges))
     wall = np.zeros(shape, dtype=bool)
@@ -513,7 +521,7 @@ def _fillbox(elem, state: DrawState):
         wall[i[sel] - ranges[0][0], j[sel] - ranges[1][0], k[sel] - ranges[2][0]] = True
     local = tuple(sijk[a] - ranges[a][0] for a in range(3))
     if wall[local]:
-        raise ctx.error(elem, f"fillbox seed ({seed[0]:g}, {seed[1]:g}, {seed[2]:g}) lands on a drawn node "
+        raise ctx.error(elem, f"{what} seed ({seed[0]:g}, {seed[1]:g}, {seed[2]:g}) lands on a drawn node "
                               f"(mk {int(mks[np.searchsorted(keys, lat.keys(*sijk))])}), not in a void region")
     labels, _ = ndimage.label(~wall, structure=ndimage.generate_binary_structure(3, 1))
     region = labels == labels[local]

@@ -1,4 +1,5 @@
-"""GenCase's solid primitives in the mainlist: ``drawprism``, ``drawsphere``, ``drawcylinder``, ``drawpoint(s)``.
+"""GenCase's solid primitives in the mainlist: ``drawprism``, ``drawbeach``, ``drawsphere``, ``drawcylinder``,
+``drawpoint(s)``, and ``fillvoidpoint``.
 
 ::
 
@@ -166,8 +167,12 @@ def _mask(elem, state: DrawState, nsides: int) -> set:
 
 @register("drawprism")
 def drawprism(elem, state: DrawState):
+    _draw_prism_points(elem, state, _points(elem, state, 6))
+
+
+def _draw_prism_points(elem, state: DrawState, pts: np.ndarray) -> None:
+    """A prism from 2n points (the first polygon, then the second), with the element's ``mask``."""
     ctx, lat = state.ctx, state.lattice
-    pts = _points(elem, state, 6)
     if len(pts) % 2:
         raise ctx.error(elem, f"<drawprism> needs an even number of <point> (two polygons of the same size), got "
                               f"{len(pts)}")
@@ -208,6 +213,45 @@ def drawprism(elem, state: DrawState):
     except GeometryError as exc:
         raise ctx.error(elem, exc.message) from None
     state.paint(elem, lat.ijk_keys(ijk), shape=dict(shape, geom=geom, filled=state.drawmode != "face"))
+
+
+@register("drawbeach")
+def drawbeach(elem, state: DrawState):
+    """A beach or channel section: the polygon of the <point>s (in x-z, at y = their y) swept across the flume to
+    its mirror at -y, drawn as the prism between the two (so ``mask`` numbers its faces as drawprism's: 1 and 2
+    the polygons at +y and -y, 3 + i the side from point i to i + 1). Our reading (GenCase documents no more than
+    the name): it gives GenCase 5.0's counts on every mk of 02_Periodicity, whose 2D outlines at y = 0 hide the
+    polygons (``mask="1|2"``) and are filled by ``fillvoidpoint``."""
+    ctx = state.ctx
+    ctx.check_children(elem, {"point"})
+    raw = np.array([ctx.point(p) for p in children(elem, "point")], dtype=float)
+    if len(raw) < 3:
+        raise ctx.error(elem, f"<drawbeach> needs at least 3 <point> children (its polygon), got {len(raw)}")
+    if np.ptp(raw[:, 1]) > 0:
+        raise ctx.error(elem, "the <point>s of <drawbeach> must share one y (the half width the polygon is swept "
+                              f"across), got y from {raw[:, 1].min():g} to {raw[:, 1].max():g}")
+    if raw[0, 1] == 0:
+        raise ctx.error(elem, "<drawbeach> points at y = 0 give a beach of no width: set y to its half width")
+    mirror = raw * np.array([1.0, -1.0, 1.0])
+    pts = np.vstack([raw, mirror])
+    _draw_prism_points(elem, state, state.apply(pts))
+
+
+@register("fillvoidpoint")
+def fillvoidpoint(elem, state: DrawState):
+    """The void region around a point, over the whole domain, with the current mk: ``fillbox`` without a box
+    (the region is face-connected and bounded by every node drawn so far)."""
+    from sphcli.gencase.draw import flood_fill
+
+    state.ctx.check_children(elem, set())
+    if state.skips_fluid:           # a fluid fill on the bcc boundary lattice: nothing to draw
+        return
+    seed = np.asarray(state.ctx.point(elem), float)
+    if state.transformed:
+        seed = seed + state.translation_only(elem)
+    lat = state.lattice
+    ranges = [(int(lat.lo[a]), int(lat.hi[a])) for a in range(3)]
+    flood_fill(elem, state, seed, ranges, "fillvoidpoint")
 
 
 def _paint_points(elem, state: DrawState, pts: np.ndarray) -> None:

@@ -38,7 +38,7 @@ TYPE_NAMES = {TYPE_FIXED: "fixed", TYPE_MOVING: "moving", TYPE_FLOATING: "floati
 CONSTANT_KEYS = ("dp", "h", "b", "rhop0", "gamma", "massbound", "massfluid", "data2d", "data2dposy")
 # written by a periodic run only: the low side and the length of the periodic domain per axis (0: not periodic),
 # so the post tools see the particles across a periodic side (sphcli.measure.kernel.periodic_images)
-PERIODIC_KEYS = ("periodic_lo", "period")
+PERIODIC_KEYS = ("periodic_lo", "period", "period_incz")   # period_incz: XPeriodicIncZ, YPeriodicIncZ
 COUNT_KEYS = ("casenp", "casenfixed", "casenmoving", "casenfloat", "casenfluid")
 
 

@@ -168,7 +168,9 @@ def periodic_images(pos: np.ndarray, constants, reach: float) -> tuple[np.ndarra
     ``constants`` of a periodic run carry ``periodic_lo`` and ``period`` (3 values, period 0 on an axis that is not
     periodic; the run writes them into every part file and gives them to its in-run gauges). A particle within
     ``reach`` (2h) of one side gets an image shifted by one period onto the other side; with x and y both periodic
-    the images of the images fill the corners. Returns ``None`` for a run that is not periodic, else
+    the images of the images fill the corners. With ``period_incz`` (DualSPHysics's XPeriodicIncZ, YPeriodicIncZ)
+    an image across the far side is that much higher, across the near side that much lower (a particle leaving
+    through the far side comes back at the near one IncZ higher). Returns ``None`` for a run that is not periodic, else
     ``(src, shift)``: image k is particle ``src[k]`` moved by ``shift[k]``.
     """
     period = constants.get("period") if constants else None
@@ -176,6 +178,7 @@ def periodic_images(pos: np.ndarray, constants, reach: float) -> tuple[np.ndarra
         return None
     period = np.asarray(period, dtype=np.float64)
     lo = np.asarray(constants["periodic_lo"], dtype=np.float64)
+    incz = tuple(constants.get("period_incz") or (0.0, 0.0)) + (0.0,)
     if not np.any(period > 0):
         return None
     src = np.arange(len(pos))
@@ -188,6 +191,7 @@ def periodic_images(pos: np.ndarray, constants, reach: float) -> tuple[np.ndarra
         for side, sel in ((1.0, x < lo[a] + reach), (-1.0, x > lo[a] + period[a] - reach)):
             s = shift[sel].copy()
             s[:, a] += side * period[a]
+            s[:, 2] -= side * incz[a]
             new_src.append(src[sel])
             new_shift.append(s)
         src, shift = np.concatenate(new_src), np.vstack(new_shift)

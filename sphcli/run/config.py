@@ -113,10 +113,20 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2,
         raise UserError("a 2D case cannot be periodic in y (DualSPHysics refuses it too)", file=str(case.xml_path))
     if any(periodic) and extent is None:
         raise UserError("a periodic case needs the particles' extent for its period", file=str(case.xml_path))
+    # DualSPHysics's XPeriodicIncZ / YPeriodicIncZ: a particle leaving through the far x (y) side comes back at the
+    # near one that much higher (a channel down a slope, a cascade)
+    incz = tuple(float(params.get(k) or 0.0) if periodic[a] else 0.0
+                 for a, k in enumerate(("XPeriodicIncZ", "YPeriodicIncZ")))
+    if any(incz):
+        for what, active in (("mDBC (Boundary 2)", boundary == "mdbc"), ("floating bodies", bool(case.floatings))):
+            if active:
+                raise NotSupportedError(f"a periodic z offset (XPeriodicIncZ / YPeriodicIncZ) with {what} is not "
+                                        f"supported yet", file=str(case.xml_path), element="parameter")
     choices = Choices(dim=dim, kernel=_choice(KERNELS, "Kernel", params),
                       visco=_choice(VISCO, "ViscoTreatment", params), ddt=_choice(DDT, "DensityDT", params),
                       boundary=boundary, step=_choice(STEP, "StepAlgorithm", params), cell_div=cell_div,
-                      periodic=periodic, shifting=SHIFT_MODES.get(shift_code, "none"), slip=slip)
+                      periodic=periodic, periodic_incz=any(incz), shifting=SHIFT_MODES.get(shift_code, "none"),
+                      slip=slip)
     for key in ("TimeMax", "TimeOut", "Visco"):
         if params.get(key) is None:
             raise UserError(f"parameter {key} is required", file=str(case.xml_path))
@@ -153,7 +163,7 @@ def solver_config(case, overrides: dict | None = None, cell_div: int = 2,
         parts_out_max=float(params.get("PartsOutMax") if params.get("PartsOutMax") is not None else 1.0),
         domain_min=tuple(map(float, lo)), domain_max=tuple(map(float, hi)),
         data2dposy=float(c.data2dposy or 0.0), damping=tuple(getattr(case, "damping", ())),
-        accinputs=_accinputs(case), period=tuple(period),
+        accinputs=_accinputs(case), period=tuple(period), period_incz=incz,
         floatings=_floatings(case, params, boundary), ftpause=float(params.get("FtPause") or 0.0),
         shift_coef=float(params.get("ShiftCoef") if params.get("ShiftCoef") is not None else -2.0),
         shift_tfs=float(params.get("ShiftTFS") or 0.0))

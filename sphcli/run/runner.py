@@ -281,7 +281,8 @@ class Run:
         if not any(self.cfg.choices.periodic):
             return {}
         return {"periodic_lo": tuple(float(x) for x in self.cfg.domain_min),
-                "period": tuple(float(x) for x in self.cfg.period)}
+                "period": tuple(float(x) for x in self.cfg.period),
+                "period_incz": tuple(float(x) for x in self.cfg.period_incz)}
 
     def _make_gauges(self):
         if self.case.gauges is None:

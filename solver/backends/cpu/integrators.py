@@ -47,17 +47,22 @@ def _classify(x, y, z, u, v, w, r, disp2, lim, g):
 @nb.njit(cache=True, inline="always")
 def _store(pos, vel, rho, cell, code, i, x, y, z, u, v, w, r, disp2, lim, g):
     """Write a fluid particle's new state, its exclusion code and its new cell. On a periodic axis (g[7 + a] > 0)
-    a particle that left [min, min + L) comes back in from the other side."""
+    a particle that left [min, min + L) comes back in from the other side, IncZ higher (g[10], g[11]:
+    DualSPHysics's XPeriodicIncZ / YPeriodicIncZ, added at the outer limit) when it left through the far one."""
     if g[7] > 0.0:
         if x >= g[0] + g[7]:
             x -= g[7]
+            z += g[10]
         elif x < g[0]:
             x += g[7]
+            z -= g[10]
     if g[8] > 0.0:
         if y >= g[1] + g[8]:
             y -= g[8]
+            z += g[11]
         elif y < g[1]:
             y += g[8]
+            z -= g[11]
     pos[i, 0] = x
     pos[i, 1] = y
     pos[i, 2] = z

@@ -26,7 +26,8 @@ from solver.terms.density_diffusion import ddt_function, ddt_off_near_boundary
 from solver.terms.viscosity import viscosity_function
 
 from . import pair_loop_2d
-from .neighbours import cell_coords, cell_row_range, neighbour_window, pick_window, wrap_windows
+from .neighbours import (cell_coords, cell_row_range, inc_z_windows, neighbour_window, pick_shift, pick_window,
+                         wrap_windows)
 from .jitcache import stable_cache
 
 
@@ -62,6 +63,9 @@ def _build(choices: Choices, loop: str):
     px, py = bool(choices.periodic[0]), bool(choices.periodic[1])
     nwx = 3 if px else 1
     nwy = 3 if py else 1
+    # a z offset across a periodic side (XPeriodicIncZ): the wrapped windows look IncZ lower or higher, so the z
+    # cell range widens for a particle near such a side and dz takes the window's shift; compiled out without it
+    zinc = bool(choices.periodic_incz)
     # particle shifting (solver.features.shifting): sum_j V_j grad W and div(r) per fluid particle; which boundary
     # neighbours cancel a particle's shift: every one (nobound), the fixed ones (nofixed), none (full)
     shift = choices.shifting != "none"
@@ -110,6 +114,10 @@ def _build(choices: Choices, loop: str):
                 t5 = tau[i, 5]
             x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
             xa1, xb1, xs1, xa2, xb2, xs2, ya1, yb1, ys1, ya2, yb2, ys2 = wrap_windows(ix, iy, reach, g, px, py)
+            xz1 = xz2 = yz1 = yz2 = 0.0
+            if zinc:
+                z_lo, z_hi, xz1, xz2, yz1, yz2 = inc_z_windows(zi, z_lo, z_hi, reach, g, xa1, xb1, xa2, xb2,
+                                                               ya1, yb1, ya2, yb2)
             for side in range(2):
                 # side 0: fluid neighbours; side 1: boundary neighbours (their mass, ViscoBoundFactor, no DDT,
                 # no SPS stress of their own). Loop-invariant, so the j loop itself has no branch on it.
@@ -124,14 +132,18 @@ def _build(choices: Choices, loop: str):
                 for cz in range(z_lo, z_hi + 1):
                     for wy in range(nwy):
                         ya, yb, sy = pick_window(wy, y_lo, y_hi, ya1, yb1, ys1, ya2, yb2, ys2)
+                        szy = pick_shift(wy, yz1, yz2)
                         for cy in range(ya, yb + 1):
                             for wx in range(nwx):
                                 xa, xb, sx = pick_window(wx, x_lo, x_hi, xa1, xb1, xs1, xa2, xb2, xs2)
+                                sz = szy + pick_shift(wx, xz1, xz2)
                                 j0, j1 = cell_row_range(cs, cz, cy, xa, xb, g)
                                 for jj in range(j0, j1):
                                     j = nb.uint64(jj)   # unsigned: no negative-index wraparound per load
                                     dx = xi - pos[j, 0] + sx
                                     dz = zi - pos[j, 2]
+                                    if zinc:
+                                        dz += sz
                                     dy = yi - pos[j, 1] + sy if three_d else 0.0
                                     r2 = dx * dx + dy * dy + dz * dz
                                     if r2 < C.four_h2:
@@ -224,17 +236,25 @@ def _build(choices: Choices, loop: str):
             vdt = 0.0
             x_lo, x_hi, y_lo, y_hi, z_lo, z_hi = neighbour_window(ix, iy, iz, reach, g)
             xa1, xb1, xs1, xa2, xb2, xs2, ya1, yb1, ys1, ya2, yb2, ys2 = wrap_windows(ix, iy, reach, g, px, py)
+            xz1 = xz2 = yz1 = yz2 = 0.0
+            if zinc:
+                z_lo, z_hi, xz1, xz2, yz1, yz2 = inc_z_windows(zi, z_lo, z_hi, reach, g, xa1, xb1, xa2, xb2,
+                                                               ya1, yb1, ya2, yb2)
             for cz in range(z_lo, z_hi + 1):
                 for wy in range(nwy):
                     ya, yb, sy = pick_window(wy, y_lo, y_hi, ya1, yb1, ys1, ya2, yb2, ys2)
+                    szy = pick_shift(wy, yz1, yz2)
                     for cy in range(ya, yb + 1):
                         for wx in range(nwx):
                             xa, xb, sx = pick_window(wx, x_lo, x_hi, xa1, xb1, xs1, xa2, xb2, xs2)
+                            sz = szy + pick_shift(wx, xz1, xz2)
                             j0, j1 = cell_row_range(fcs, cz, cy, xa, xb, g)
                             for jj in range(j0, j1):
                                 j = nb.uint64(jj)
                                 dx = xi - pos[j, 0] + sx
                                 dz = zi - pos[j, 2]
+                                if zinc:
+                                    dz += sz
                                 dy = yi - pos[j, 1] + sy if three_d else 0.0
                                 r2 = dx * dx + dy * dy + dz * dz
                                 if r2 < C.four_h2:

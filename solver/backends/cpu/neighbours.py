@@ -8,6 +8,8 @@ to the same machine code as when the bounds were written out in it.
 """
 from __future__ import annotations
 
+import math
+
 import numba as nb
 
 
@@ -91,6 +93,47 @@ def wrap_windows(ix, iy, reach, g, px, py):
     if py:
         ya1, yb1, ys1, ya2, yb2, ys2 = periodic_windows(iy, reach, g[5], g[8])
     return xa1, xb1, xs1, xa2, xb2, xs2, ya1, yb1, ys1, ya2, yb2, ys2
+
+
+@nb.njit(cache=True, inline="always")
+def _widen(lo, hi, zs, reach, g):
+    """The z cell range [lo, hi] widened by the cells within ``reach`` of height zs (nothing if they are all
+    outside the grid)."""
+    c = int(math.floor((zs - g[2]) * g[3]))
+    if c + reach < 0 or c - reach > g[6] - 1:
+        return lo, hi
+    return min(lo, max(c - reach, 0)), max(hi, min(c + reach, g[6] - 1))
+
+
+@nb.njit(cache=True, inline="always")
+def inc_z_windows(zi, z_lo, z_hi, reach, g, xa1, xb1, xa2, xb2, ya1, yb1, ya2, yb2):
+    """A z offset across a periodic side (DualSPHysics's XPeriodicIncZ = g[10], YPeriodicIncZ = g[11]): a particle
+    of the far x side is seen across the near side at (x - Lx, z + IncZ), so a neighbour found through wrapped
+    x window 1 (the near end looking at the far one) sits near z_i - IncZ, and through window 2 near z_i + IncZ.
+    Returns the z cell range widened to those cells and the shifts to add to z_i - z_j for x windows 1, 2 and
+    y windows 1, 2 (zero for an empty window). DualSPHysics: PeriXinc "is added at the outer limit"."""
+    xz1 = -g[10] if xa1 <= xb1 else 0.0
+    xz2 = g[10] if xa2 <= xb2 else 0.0
+    yz1 = -g[11] if ya1 <= yb1 else 0.0
+    yz2 = g[11] if ya2 <= yb2 else 0.0
+    lo, hi = z_lo, z_hi
+    for a in range(3):
+        sx = 0.0 if a == 0 else (xz1 if a == 1 else xz2)
+        for b in range(3):
+            s = sx + (0.0 if b == 0 else (yz1 if b == 1 else yz2))
+            if s != 0.0:
+                lo, hi = _widen(lo, hi, zi + s, reach, g)
+    return lo, hi, xz1, xz2, yz1, yz2
+
+
+@nb.njit(cache=True, inline="always")
+def pick_shift(w, s1, s2):
+    """The z shift of window w of an axis (:func:`inc_z_windows`): 0 for the particle's own."""
+    if w == 0:
+        return 0.0
+    if w == 1:
+        return s1
+    return s2
 
 
 @nb.njit(cache=True, inline="always")
