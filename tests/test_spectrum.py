@@ -89,9 +89,7 @@ def _case(tmp_path, order=1, disc="stretched"):
 def test_case_errors(tmp_path):
     with pytest.raises(CaseError, match="waveorder must be 1 or 2"):
         load_case_def(_case(tmp_path, order=3))
-    with pytest.raises(NotSupportedError, match="cosstretched"):
-        load_case_def(_case(tmp_path, disc="cosstretched"))
-    with pytest.raises(CaseError, match="expected one of regular, random, stretched"):
+    with pytest.raises(CaseError, match="expected one of regular, random, stretched, cosstretched"):
         load_case_def(_case(tmp_path, disc="strechted"))
 
 
@@ -243,3 +241,18 @@ def test_awas_on_a_spectrum_reproduces_the_series_when_the_gauge_agrees(tmp_path
     src.write_text(text.replace("</piston_spectrum>", aw.format(s=0.5) + "</piston_spectrum>"))
     with pytest.raises(CaseError, match="start \\+ ramptime"):
         load_case_def(src)
+
+
+def test_cosstretched_bins_follow_the_quarter_cosine_and_keep_m0():
+    """discretization cosstretched (our reading, solver.waves.spectrum): bin widths grow as sin(pi k / 2N), one
+    random frequency per bin, and the components still carry the spectrum's m0 = Hs^2/16 (within the 0.5-3 fp
+    range's share and the sampling: 2 %) like stretched."""
+    from solver.waves.spectrum import components
+    f, df, amp, _ = components(0.1, 1.5, 3.3, 200, "cosstretched", 7)
+    fp = 1 / 1.5
+    edges = 0.5 * fp + 2.5 * fp * (1 - np.cos(0.5 * np.pi * np.arange(201) / 200))
+    np.testing.assert_allclose(df, np.diff(edges), rtol=1e-12)
+    assert np.all((f >= edges[:-1]) & (f <= edges[1:])) and df[0] < df[-1] / 50
+    for disc in ("cosstretched", "stretched"):
+        _f, _df, a, _ = components(0.1, 1.5, 3.3, 200, disc, 7)
+        assert abs(np.sum(a ** 2) / 2 / (0.1 ** 2 / 16) - 1) < 0.02, disc

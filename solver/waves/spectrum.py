@@ -12,7 +12,11 @@ the spectrum outside holds about 0.3 % of m0 for gamma 3.3) in N bins (``waves``
 * ``regular``: equal bins, each component at its bin's centre (the series repeats after 1/df);
 * ``random``: N frequencies drawn uniformly in the range (sorted), each bin from midpoint to midpoint;
 * ``stretched`` (DualSPHysics's default): equal bins, each component at a random place inside its own bin, so the
-  frequencies are not multiples of df and the series does not repeat.
+  frequencies are not multiples of df and the series does not repeat;
+* ``cosstretched``: as stretched, but the bin edges are equal steps of a quarter cosine, f_k = fmin + (fmax - fmin)
+  (1 - cos(pi k / 2N)), k = 0..N: narrow bins at the low end, where the peak (at 0.2 of the range) holds the
+  energy, widening towards fmax. **Our reading**: DualSPHysics names the option (19_FocusedWaves uses it) but
+  publishes no definition, so its component frequencies differ from ours; the spectrum is the same.
 
 Each component has the deterministic amplitude a_i = sqrt(2 S(f_i) df_i) (or, with ``random_amplitude``, that
 times a Rayleigh variable: Tucker et al. 1984, a Gaussian sea whose spectrum varies from record to record as a real
@@ -54,7 +58,7 @@ FMIN_COEF, FMAX_COEF = 0.5, 3.0
 SECOND_ORDER_KEEP = 0.9999
 #: difference frequencies below this times fp are left out of the subharmonic correction
 SUBHARMONIC_FMIN_COEF = 0.05
-DISCRETIZATIONS = ("regular", "random", "stretched")
+DISCRETIZATIONS = ("regular", "random", "stretched", "cosstretched")
 SPECTRA = ("jonswap", "pierson-moskowitz")
 
 
@@ -92,6 +96,10 @@ def components(Hs, Tp, gamma, n, discretization, seed, random_amplitude=False):
         f = np.sort(rng.uniform(fmin, fmax, n))
         edges = np.concatenate([[fmin], 0.5 * (f[1:] + f[:-1]), [fmax]])
         df = np.diff(edges)
+    elif discretization == "cosstretched":
+        edges = fmin + (fmax - fmin) * (1.0 - np.cos(0.5 * np.pi * np.arange(n + 1) / n))
+        df = np.diff(edges)
+        f = edges[:-1] + rng.uniform(0.0, 1.0, n) * df
     else:
         left = fmin + width * np.arange(n)
         f = left + (0.5 * width if discretization == "regular" else rng.uniform(0.0, width, n))

@@ -286,6 +286,10 @@ class SpectrumConfig:
                  f"  series from {m.serieini:g} s{' (autofit)' if self.autofit else ''}, ramp {self.ramptime:g} s, "
                  f"start {self.start:g} s, duration {'to the end' if self.duration == 0 else f'{self.duration:g} s'}"]
         lines += _second_order_facts(m, self.waveperiod)
+        if self.discretization == "cosstretched":
+            lines.append("  WARNING: discretization cosstretched is our reading (quarter-cosine bins, a random "
+                         "frequency in each: solver.waves.spectrum); DualSPHysics publishes no definition, so its "
+                         "component frequencies differ from ours (the spectrum is the same)")
         if self.awas is not None:
             lines.append(_awas_line(self.awas, self.start + self.ramptime))
         hmax = [float(theory.miche_hmax(2 * np.pi / k, k * self.depth)) for k in m.k]
@@ -360,6 +364,10 @@ class FocusedConfig(SpectrumConfig):
                  f"  paddle excursion up to {m.max_excursion():.4g} m, ramp {self.ramptime:g} s"
                  + (f", motion ends at {self.fmovtime:g} s (ramp {self.fmovramp:g} s)" if self.fmovtime > 0 else "")]
         lines += _second_order_facts(m, self.waveperiod)
+        if self.discretization == "cosstretched":
+            lines.append("  WARNING: discretization cosstretched is our reading (quarter-cosine bins, a random "
+                         "frequency in each: solver.waves.spectrum); DualSPHysics publishes no definition, so its "
+                         "component frequencies differ from ours (the spectrum is the same)")
         if m.crest > 0.78 * self.depth / 1.5:
             lines.append(f"  WARNING: the focused crest {m.crest:.3g} m is large for {self.depth:g} m of water: the "
                          f"group may break before the focus")
@@ -672,9 +680,6 @@ def _spectrum_settings(elem, ctx: Ctx, gravity: float, keys, *, waves: int, disc
         if el is None:
             continue
         v = (el.get("value") or "").strip().lower()
-        if key == "discretization" and v == "cosstretched":
-            raise ctx.error(el, "discretization cosstretched is not supported yet (regular, random, stretched)",
-                            NotSupportedError)
         if v not in allowed:
             raise ctx.error(el, f"{key} value=\"{el.get('value')}\": expected one of {', '.join(allowed)}")
         texts[key] = v
