@@ -27,6 +27,16 @@ def _table(rows, cols):
     return "\n".join(lines)
 
 
+def sweep_options(sweep_help: str):
+    """--sweep (what it runs as a sweep: ``sweep_help``), --workers and --scheduler, as every validation takes them."""
+    def deco(fn):
+        fn = click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")(fn)
+        fn = click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker "
+                                                                        "processes")(fn)
+        return click.option("--sweep", is_flag=True, help=sweep_help)(fn)
+    return deco
+
+
 @click.group("validate")
 def validate_cmd():
     """Validation cases: dam break (front vs experiments), hydrostatic tank, floating box, stiff/extreme settings."""
@@ -37,10 +47,8 @@ def validate_cmd():
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
 @click.option("--symplectic", is_flag=True, help="StepAlgorithm 2 instead of the case's Verlet")
-@click.option("--sweep", is_flag=True, help="run the dp list as a sweep (sph sweep: dask workers, OUT/sweep_dambreak/"
+@sweep_options("run the dp list as a sweep (sph sweep: dask workers, OUT/sweep_dambreak/"
               "sweep.csv and sweep_pareto.png)")
-@click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
-@click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
 def dambreak_cmd(dps, outdir, threads, symplectic, sweep, workers, scheduler):
     """2D dam-break front against Martin & Moyce (1952) and Koshizuka & Oka (1996), 0.4 <= T <= 2.5."""
     from sphcli.validation import dambreak
@@ -76,10 +84,8 @@ def dambreak_cmd(dps, outdir, threads, symplectic, sweep, workers, scheduler):
 @click.option("--dp", "dps", multiple=True, type=float, help="particle spacings (default 0.04 0.02)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-@click.option("--sweep", is_flag=True, help="run the dp list as a sweep (sph sweep: dask workers, "
+@sweep_options("run the dp list as a sweep (sph sweep: dask workers, "
               "OUT/sweep_hydrostatic/sweep.csv and sweep_pareto.png)")
-@click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
-@click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
 def hydrostatic_cmd(dps, outdir, threads, sweep, workers, scheduler):
     """Still water in a tank for 2 s: pressure profile, spurious speed, exclusions."""
     from sphcli.validation import hydrostatic
@@ -113,10 +119,8 @@ def hydrostatic_cmd(dps, outdir, threads, sweep, workers, scheduler):
               help="boundary models: 1 DBC, 2 mDBC (default both)")
 @click.option("--out", "outdir", default="validation", show_default=True, type=click.Path(file_okay=False))
 @click.option("--threads", type=int)
-@click.option("--sweep", is_flag=True, help="run the dp list as a sweep at relative weight 0.5 (sph sweep: dask "
+@sweep_options("run the dp list as a sweep at relative weight 0.5 (sph sweep: dask "
               "workers, OUT/sweep_floating/sweep.csv and sweep_pareto.png)")
-@click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
-@click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
 def floating_cmd(dps, relws, tmax, boundaries, outdir, threads, sweep, workers, scheduler):
     """A floating box settling at Archimedes' draft (cases/floating_box): equilibrium error against run time."""
     from sphcli.validation import floating
@@ -183,10 +187,8 @@ def stiff_cmd(dp, outdir, threads):
                                       "JONSWAP Hm0, Tp, band energy; focused: NewWave group place, time, crest")
 @click.option("--periods", type=int, default=60, show_default=True,
               help="spectrum: peak periods of record (the issue asks for 150, or several seeds)")
-@click.option("--sweep", is_flag=True, help="with --check hl: run the dp list as a sweep (sph sweep: dask workers, "
+@sweep_options("with --check hl: run the dp list as a sweep (sph sweep: dask workers, "
               "OUT/sweep_waves/sweep.csv and sweep_pareto.png)")
-@click.option("--workers", type=click.IntRange(min=1), help="with --sweep: LocalCluster worker processes")
-@click.option("--scheduler", metavar="ADDRESS", help="with --sweep: a running dask scheduler")
 def waves_cmd(dps, outdir, threads, check, periods, sweep, workers, scheduler):
     """Piston flume (cases/piston_flume) against linear wave theory; AWAS against a vertical wall."""
     from sphcli.validation import waves
