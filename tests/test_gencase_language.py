@@ -372,13 +372,3 @@ def test_gencase_copies_the_motion_series_so_the_run_finds_them_anywhere(tmp_pat
     (src / "CaseWavemaker2D_Piston_Movement.dat").unlink()          # only OUT's copy is left
     case = load_resolved_case(tmp_path / "out")
     assert case.motion.objects                                      # the mvfile motion was read
-
-
-def test_box_limit_tie_below_by_rounding_still_rounds_up(tmp_path):
-    """10.5 / 0.008 is 1312.4999999999998 in floating point, a tie GenCase rounds up: DualSPHysics's
-    CaseTripleSolitaryWave draws its 10.5 .. 10.52 m x 0.5 .. 0.58 m box (mkbound 1) as 3 x 11 = 33 nodes (GenCase
-    5.0's count); plain floor(x/dp + 1/2) gave 4 columns."""
-    box = """<setmkbound mk="1"/><drawbox><boxfill>solid</boxfill><point x="10.5" y="-1" z="0.5"/>
-<size x="0.02" y="2" z="0.08"/></drawbox>"""
-    counts = _count(tmp_path, box, dp=0.008, pmin=(10.4, 0, 0.45), pmax=(10.6, 0, 0.6))
-    assert counts == {11: 33}

@@ -158,13 +158,6 @@ class Lattice:
         self._half = 0.5
 
     @property
-    def _snap(self) -> float:
-        """The offset of a box limit's snap to its nearest node, ties rounding up: 1/2 plus EPS on a plain lattice
-        (a tie that floating point puts a hair below, 10.5/0.008 = 1312.4999999999998, still rounds up: GenCase
-        draws CaseTripleSolitaryWave's 10.5 .. 10.52 m box as 3 columns, not 4), the bcc partner's own."""
-        return self._half + EPS if self._half == 0.5 else self._half
-
-    @property
     def shape(self) -> np.ndarray:
         """Nodes per axis (0 where the domain holds none)."""
         return np.maximum(self.hi - self.lo + 1, 0)
@@ -181,8 +174,8 @@ class Lattice:
         if self.data2d and axis == 1:
             inside = vmin - EPS * self.dp <= self.posy <= vmax + EPS * self.dp
             return (0, 0) if inside else (1, 0)
-        a = math.floor((vmin - self._sref[axis]) / self.dp + self._snap)
-        b = math.floor((vmax - self._sref[axis]) / self.dp + self._snap)
+        a = math.floor((vmin - self._sref[axis]) / self.dp + self._half)
+        b = math.floor((vmax - self._sref[axis]) / self.dp + self._half)
         return max(a, int(self.lo[axis])), min(b, int(self.hi[axis]))
 
     def cell_range(self, axis: int, vmin: float, vmax: float) -> tuple[int, int]:
@@ -204,7 +197,7 @@ class Lattice:
         A face of a shape that does not lie on the lattice is snapped to the nearest lattice plane."""
         if self.data2d and axis == 1:
             return 0 if abs(v - self.posy) <= EPS * self.dp else None
-        i = math.floor((v - self._sref[axis]) / self.dp + self._snap)
+        i = math.floor((v - self._sref[axis]) / self.dp + self._half)
         return i if self.lo[axis] <= i <= self.hi[axis] else None
 
     def node_index(self, p) -> tuple[int, int, int]:
