@@ -372,3 +372,16 @@ def test_gencase_copies_the_motion_series_so_the_run_finds_them_anywhere(tmp_pat
     (src / "CaseWavemaker2D_Piston_Movement.dat").unlink()          # only OUT's copy is left
     case = load_resolved_case(tmp_path / "out")
     assert case.motion.objects                                      # the mvfile motion was read
+
+
+def test_box_limit_near_tie_is_plain_double_arithmetic(tmp_path):
+    """GenCase 5.0 draws 06_Wavemaker's piston box (y 0 .. 2 m on a lattice anchored at pointmin y = -0.05, dp
+    0.02) with 100 rows in y, its count 30 000: the far limit is (2 + 0.05) / 0.02 = 102.49999999999999 in double
+    arithmetic, so it rounds down, while an exact tie (10.5 / 0.008 = 1312.5, CaseTripleSolitaryWave's mkbound 1)
+    rounds up. A tolerance on ties would give 101 rows (it was tried: 30 304 nodes)."""
+    box = """<setmkbound mk="10"/><drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0"/>
+<size x="0.06" y="2" z="0.1"/></drawbox>"""
+    case = load_case_def(write(tmp_path, case_xml(box, dp=0.02, pmin=(-0.1, -0.05, -0.05), pmax=(0.2, 2.1, 0.2),
+                                                  pointref=False)))
+    ijk = case.lattice.key_ijk(case.node_keys)
+    assert len(np.unique(ijk[:, 1])) == 100
