@@ -24,8 +24,18 @@ def _positive_dps(ctx, param, values):
 @click.option("--repeats", default=3, show_default=True, type=click.IntRange(min=1),
               help="timed blocks; the median is reported")
 @click.option("--quick", is_flag=True, help="dp 0.01 only, 2 threads, Verlet and symplectic, DDT 0 vs 2")
-def bench_cmd(dps, threads_list, nsteps, repeats, quick):
-    """Particle-steps/s, interactions/s, bytes per particle, compile time (median of repeats)."""
+@click.option("--case", "case_dir", type=click.Path(exists=True, file_okay=False),
+              help="instead: time sph run's own loop on this gencase output (a copy of it), to --tmax")
+@click.option("--tmax", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
+              help="with --case: simulated seconds per repeat")
+def bench_cmd(dps, threads_list, nsteps, repeats, quick, case_dir, tmax):
+    """Particle-steps/s, interactions/s, bytes per particle, compile time (median of repeats).
+
+    With --case: sph run's own loop (gauges, AWAS, part writes at the case's TimeOut) on a gencase output, wall time
+    per repeat and the time per step by phase."""
+    if case_dir:
+        _bench_case(case_dir, tmax, threads_list, repeats)
+        return
     from sphcli.run.bench import compile_times, run_config
     rows = []
     with tempfile.TemporaryDirectory() as work:
@@ -59,6 +69,21 @@ def bench_cmd(dps, threads_list, nsteps, repeats, quick):
     click.echo(f"numba compile: first process {ct['first_process_s']:.1f} s (first step {ct['first_step_s']:.1f} s); "
                f"cached process {ct['cached_process_s']:.1f} s (first step {ct['cached_first_step_s']:.2f} s)")
     click.echo("(medians of the timed blocks; a shared machine is noisy: compare figures from the same run)")
+
+
+def _bench_case(case_dir, tmax, threads_list, repeats):
+    from sphcli.run.bench import run_loop_breakdown
+    for th in threads_list or (2,):
+        r = run_loop_breakdown(case_dir, tmax, th, repeats)
+        lo, hi = r["wall_spread_s"]
+        first = r["repeats"][0]
+        click.echo(f"{r['case']}: {first['particles']} particles, {first['steps']} steps to t = {tmax:g} s, {th} "
+                   f"thread(s): wall {r['wall_median_s']:.2f} s (median of {repeats}, {lo:.2f} .. {hi:.2f}), "
+                   f"{r['psteps_median'] / 1e6:.3f} M particle-steps/s")
+        total = sum(r["phases_ms"].values())
+        click.echo("  ms/step by phase (last repeat): " + ", ".join(
+            f"{k} {v:.3f} ({100 * v / total:.0f} %)" for k, v in sorted(r["phases_ms"].items(), key=lambda kv: -kv[1])
+            if v > 0))
 
 
 COMMANDS = [bench_cmd]

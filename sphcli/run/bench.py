@@ -170,3 +170,79 @@ def compile_times(workdir) -> dict:
         warm = run_config(0.04, "verlet", 2, nsteps=5, repeats=1, cache_dir=cache, workdir=workdir)
     return {"first_process_s": cold["process_s"], "first_step_s": cold["first_step_s"],
             "cached_process_s": warm["process_s"], "cached_first_step_s": warm["first_step_s"]}
+
+
+class _Timed:
+    """A callable that adds its wall time to ``seconds[name]`` (wraps one bound method of the run)."""
+
+    def __init__(self, fn, seconds: dict, name: str):
+        self.fn, self.seconds, self.name = fn, seconds, name
+
+    def __call__(self, *args, **kw):
+        t0 = time.perf_counter()
+        try:
+            return self.fn(*args, **kw)
+        finally:
+            self.seconds[self.name] = self.seconds.get(self.name, 0.0) + time.perf_counter() - t0
+
+
+class _TimedProvider:
+    """A motion provider whose ``step_start`` (AWAS measures the fluid there) and ``motion``/``rotation`` calls are
+    timed into ``seconds['motion/AWAS']``; everything else passes through."""
+
+    def __init__(self, provider, seconds: dict):
+        self._p, self._s = provider, seconds
+
+    def __getattr__(self, name):
+        attr = getattr(self._p, name)
+        if name in ("step_start", "motion", "rotation") and callable(attr):
+            return _Timed(attr, self._s, "motion/AWAS")
+        return attr
+
+
+def run_loop_breakdown(outdir, tmax: float, threads: int, repeats: int = 3) -> dict:
+    """What ``sph run`` does, timed: the run's own loop (:meth:`sphcli.run.runner.Run.run`: time step, sorting,
+    exclusion checks, motion and AWAS, in-run gauges, part writes at the case's TimeOut) from t = 0 to ``tmax`` on
+    the gencase output ``outdir`` (a copy: the folder is left as it was), ``repeats`` times after a warm-up run that
+    compiles or loads the numba cache. Per repeat: wall time, steps, particle-steps/s; for the last repeat the time
+    per step by phase (:data:`PHASES` of the backend's calls, motion/AWAS, gauges, output, and the Python between)."""
+    import shutil
+    from solver.simulation import set_threads
+    from sphcli.run.runner import Run
+    set_threads(threads)
+    src = Path(outdir)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp) / src.name
+        shutil.copytree(src, work, ignore=shutil.ignore_patterns("data", "Run.*", "*.done"))
+        quiet = dict(threads=threads, progress=False, log=lambda *a: None, overwrite=True)
+        warm = Run(work, overrides={"tmax": tmax}, **quiet)
+        warm.sim.step()
+        del warm
+        for rep in range(repeats):
+            run = Run(work, overrides={"tmax": tmax}, **quiet)
+            timer = PhaseTimer(run.sim.backend)
+            seconds = timer.seconds
+            timed = rep == repeats - 1            # the wrappers cost a little: time phases on the last repeat only
+            if timed:
+                run.sim.backend = timer
+                run._sample_gauges = _Timed(run._sample_gauges, seconds, "gauges")
+                run._save_part = _Timed(run._save_part, seconds, "output")
+                mf = run.sim.feature("motion")
+                if mf is not None and getattr(mf, "provider", None) is not None:
+                    mf.provider = _TimedProvider(mf.provider, seconds)
+            t0 = time.perf_counter()
+            summary = run.run()
+            wall = time.perf_counter() - t0
+            row = {"wall_s": wall, "steps": summary["steps"], "particles": run.sim.n,
+                   "psteps_per_s": summary["steps"] * run.sim.n / wall, "ms_per_step": 1e3 * wall / summary["steps"]}
+            if timed:
+                extra = {k: seconds.pop(k, 0.0) for k in ("gauges", "output", "motion/AWAS")}
+                ph = timer.phases(wall - sum(extra.values()))
+                ph.update(extra)
+                row["phases_ms"] = {k: 1e3 * v / summary["steps"] for k, v in ph.items()}
+            rows.append(row)
+    walls = [r["wall_s"] for r in rows]
+    return {"case": src.name, "threads": threads, "tmax": tmax, "repeats": rows,
+            "wall_median_s": statistics.median(walls), "wall_spread_s": (min(walls), max(walls)),
+            "psteps_median": statistics.median(r["psteps_per_s"] for r in rows), "phases_ms": rows[-1]["phases_ms"]}
