@@ -309,7 +309,7 @@ def test_unknown_element(tmp_path):
     _err(tmp_path, case_xml("", constants='<coefh value="1"/>\n<rhopzero value="1000"/>'), "<rhopzero")
 
 
-@pytest.mark.parametrize("elem", ["drawellipsoid", "drawcone", "drawpyramid", "drawbeach", "fillpoint"])
+@pytest.mark.parametrize("elem", ["drawellipsoid", "drawcone", "drawpyramid", "drawextrude", "fillpoint"])
 def test_not_supported_commands(tmp_path, elem):
     err = _err(tmp_path, case_xml(TANK + f'\n    <{elem} radius="1"/>'), f"<{elem}", NotSupportedError)
     assert f"{elem} is not supported yet" in str(err)
@@ -396,7 +396,7 @@ def test_paddle_motion_gauge_errors_name_the_def(tmp_path):
 
 @pytest.mark.parametrize("param, words", [
     ('<parameter key="ZPeriodicIncX" value="0"/>', "periodic boundaries in z are not supported yet"),
-    ('<parameter key="XPeriodicIncZ" value="0.3"/>', "offset across them (Inc)"),
+    ('<parameter key="XPeriodicIncY" value="0.3"/>', "offset along the other horizontal axis"),
     ('<parameter key="BoundaryMethod" value="2"/>', "ghost-particle boundaries"),
     ('<parameter key="NoPenetration" value="true"/>', "no-penetration"),
     ('<parameter key="ViscoTime" value="visco.csv"/>', "viscosity varying in time"),
