@@ -176,6 +176,7 @@ def test_dbc_scene_allocates_only_what_it_uses(dambreak_case):
     assert hasattr(r2.sim, "pospre") and not hasattr(r2.sim, "velm1")
 
 
+@pytest.mark.validation     # 23 s of compiling the 2h-cell variants: in make validate, out of the CI budget
 def test_cells_of_h_give_the_same_physics(dambreak_case):
     # the neighbour search with cells of h (5x5 cells in 2D) visits the same pairs as with cells of 2h (3x3)
     a = quiet_run(dambreak_case("c2h", parameters={"TimeMax": 0.04}), cell_div=1)
