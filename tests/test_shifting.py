@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy.spatial import cKDTree
 
 from sphcli.io.partio import list_parts, read_particles
@@ -71,6 +72,7 @@ def _noise(part, dp):
     return float(np.sqrt(np.mean(rough ** 2))), float(np.percentile(nn, 1))
 
 
+@pytest.mark.validation     # 26 s (two dam-break runs): in make validate, out of the CI budget
 def test_dam_break_noise_is_lower_with_shifting(tmp_path):
     res = {}
     for shifting in (0, 1):
