@@ -141,7 +141,7 @@ def test_bad_soundings_file_is_one_error_with_its_line(tmp_path):
 
 def test_dualsphysics_bathymetry2d_tutorial_generates_unchanged(tmp_path):
     """DualSPHysics's CaseBathymetry2D_Def.xml, unchanged, with the soundings it needs (tests/data: the tutorial's
-    Bathymetry.xyz rows within 8 m of its 2D plane; the full file gives the same particles): the bed is 4 nodes
+    Bathymetry.xyz rows within 12 m of its 2D plane; the full file gives the same particles): the bed is 4 nodes
     thick (redrawnear bottom, times 3), the fluid sits on it in every column and is as deep at the paddle as the
     tutorial's <depth> 5.5 m within sph run's paddle check (max(2 dp, 5 %)); mkbound 10 is the piston."""
     code, out, err = sph("gencase", DATA / "CaseBathymetry2D_Def.xml", tmp_path / "out")
