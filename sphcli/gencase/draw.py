@@ -75,15 +75,16 @@ from sphcli.gencase.nodes import Lattice, check_node_budget
 Handler = Callable[[object, "DrawState"], None]
 HANDLERS: dict[str, Handler] = {}
 
-# DualSPHysics mainlist commands that exist but are not implemented yet: named, never silently skipped.
+# DualSPHysics mainlist commands that exist but are not implemented yet: named, never silently skipped (a handler's
+# @register takes its name off this set).
 NOT_SUPPORTED = {
-    "drawpoint", "drawpoints", "drawline", "drawlines", "drawtriangle", "drawtriangles", "drawpyramid", "drawprism",
-    "drawbeach", "drawcylinder", "drawsphere", "drawellipsoid", "drawcone", "drawextrude", "drawpolygon",
-    "drawfilestl", "drawfileply", "drawfilevtk", "drawfilecsv", "drawfilexyz",
+    "drawline", "drawlines", "drawtriangle", "drawtriangles", "drawpyramid",
+    "drawellipsoid", "drawcone", "drawextrude", "drawpolygon",
+    "drawfilecsv", "drawfilexyz",
     "fillpoint", "fillfigure", "fillcylinder", "fillsphere",
     "rotateline", "scale", "matrixpush", "matrixpop",
     "setactive", "setnormalinvert", "setnormaltrace", "setfrdrawmode", "resetdraw", "runlist",
-    "redrawnear", "setdrawnear", "redraw", "drawbathymetry", "fillvoidpoint", "setmknextbound", "list",
+    "setdrawnear", "setmknextbound", "list",
     "matrixstore", "matrixrestore",
 }
 PLUGIN_MODULES: list[str] = ["sphcli.gencase.draw_mesh",    # drawfilestl / drawfileply / drawfilevtk

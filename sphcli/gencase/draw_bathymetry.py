@@ -73,23 +73,22 @@ KINDS = ("void", "bound", "fluid")
 # soundings
 
 def read_xyz(path: Path, ctx, elem) -> np.ndarray:
-    """(n, 3) soundings of an x y z text file: blank lines and lines starting with # are skipped; anything else
-    that is not three numbers is an error naming the file and line."""
+    """(n, 3) soundings of an x y z text file, read by the project's row reader
+    (:func:`sphcli.casedef.wavepaddles.numeric_rows`: blanks, ',' or ';' between numbers; blank and '#' lines and a
+    header skipped); a row that is not at least three numbers is an error naming the file and line."""
+    from sphcli.casedef.wavepaddles import numeric_rows
+    from sphcli.errors import CaseError
+
     if not path.is_file():
         raise ctx.error(elem, f"file=\"{path.name}\": no such file (looked in {path.parent})")
     rows = []
-    with open(path, encoding="utf-8", errors="replace") as fh:
-        for n, line in enumerate(fh, 1):
-            s = line.replace(",", " ").replace(";", " ").split()
-            if not s or s[0].startswith("#"):
-                continue
-            try:
-                if len(s) < 3:
-                    raise ValueError
-                rows.append((float(s[0]), float(s[1]), float(s[2])))
-            except ValueError:
-                raise ctx.error(elem, f"{path.name}:{n}: expected three numbers x y z, got {line.strip()[:60]!r}") \
-                    from None
+    try:
+        for n, vals in numeric_rows(path):
+            if len(vals) < 3:
+                raise CaseError(f"row of {len(vals)} number(s)", file=str(path), line=n)
+            rows.append(vals[:3])
+    except CaseError as exc:
+        raise ctx.error(elem, f"{path.name}:{exc.line}: expected three numbers x y z: {exc.message}") from None
     if not rows:
         raise ctx.error(elem, f"{path.name}: no x y z points in the file")
     return np.array(rows, dtype=np.float64)
@@ -278,8 +277,11 @@ def drawbathymetry(elem, state: DrawState):
 
     ctx = state.ctx
     ctx.check_children(elem, {"zpoints", "grid", "savepoints", "savegrid"})
+    if state.drawmode == "wire":
+        raise ctx.error(elem, "setdrawmode wire is not supported for drawbathymetry", NotSupportedError)
     base = Path(ctx.file).parent
-    pts = soundings(ctx.child(elem, "zpoints", required=True), ctx, base)
+    zp = ctx.child(elem, "zpoints", required=True)
+    pts = soundings(zp, ctx, base)
     grid = ctx.child(elem, "grid", required=True)
     ctx.check_children(grid, {"initdomain", "expands", "periodicy", "finalmove"})
     gdp = ctx.float_attr(grid, "dp", required=True)
@@ -318,9 +320,7 @@ def drawbathymetry(elem, state: DrawState):
     if state.transformed:             # the mainlist's <move> (a rotated height field is no height field)
         t = state.translation_only(elem)
         xs, ys, z = xs + t[0], ys + t[1], z + t[2]
-    geom = grid_surface(xs, ys, z, path=str(base / (ctx.child(elem, "zpoints").get("file") or "").strip()))
-    if state.drawmode == "wire":
-        raise ctx.error(elem, "setdrawmode wire is not supported for drawbathymetry", NotSupportedError)
+    geom = grid_surface(xs, ys, z, path=str(base / (zp.get("file") or "").strip()))
     lat = state.lattice
     keys = heightfield_keys(lat, xs, ys, z)
     _check_budget(elem, state, len(keys))
@@ -340,21 +340,26 @@ def drawbathymetry(elem, state: DrawState):
 # ---------------------------------------------------------------------------------------------------------------
 # repainting by neighbourhood and by mk
 
+def _absolute_mk(state: DrawState, elem, kind: str, attr: str) -> int:
+    """The absolute mk of the mkbound/mkfluid number in ``attr`` (``kind`` "bound" or "fluid"), range-checked."""
+    n = state.ctx.int_attr(elem, attr, required=True)
+    count = state.mkconfig.boundcount if kind == "bound" else state.mkconfig.fluidcount
+    if not 0 <= n < count:
+        raise state.ctx.error(elem, f"{attr}={n} is outside 0..{count - 1} (<mkconfig>)")
+    return state.mkconfig.bound_mk(n) if kind == "bound" else state.mkconfig.fluid_mk(n)
+
+
 def _kind_mk(state: DrawState, elem, tp_attr: str, mk_attr: str, allowed=KINDS):
     """(kind, mk or None) of a redrawnear side: the kind, and the absolute mk of an mkbound/mkfluid number."""
     ctx = state.ctx
     tp = (elem.get(tp_attr) or "").strip().lower()
     if tp not in allowed:
         raise ctx.error(elem, f"{tp_attr}=\"{elem.get(tp_attr) or ''}\" must be one of {', '.join(allowed)}")
-    n = ctx.int_attr(elem, mk_attr, None)
-    if n is None:
+    if elem.get(mk_attr) is None:
         return tp, None
     if tp == "void":
         raise ctx.error(elem, f"{mk_attr} does not apply to {tp_attr}=\"void\"")
-    count = state.mkconfig.boundcount if tp == "bound" else state.mkconfig.fluidcount
-    if not 0 <= n < count:
-        raise ctx.error(elem, f"{mk_attr}={n} is outside 0..{count - 1} (<mkconfig>)")
-    return tp, (state.mkconfig.bound_mk(n) if tp == "bound" else state.mkconfig.fluid_mk(n))
+    return tp, _absolute_mk(state, elem, tp, mk_attr)
 
 
 def _of_kind(state: DrawState, mks: np.ndarray, kind: str, mk) -> np.ndarray:
@@ -409,15 +414,15 @@ def redrawnear(elem, state: DrawState):
         cand = (b[:, None, :] + off[None, :, :]).reshape(-1, 3)
         inside = np.all((cand >= lat.lo) & (cand <= lat.hi), axis=1)
         ck = np.unique(lat.ijk_keys(cand[inside]))
-        idx = np.clip(np.searchsorted(keys, ck), 0, max(len(keys) - 1, 0))
-        present = keys[idx] == ck if len(keys) else np.zeros(len(ck), bool)
-        cmk = np.where(present, mks[idx] if len(keys) else 0, 0)
+        idx = np.minimum(np.searchsorted(keys, ck), len(keys) - 1)    # keys holds the border: not empty
+        present = keys[idx] == ck
+        cmk = np.where(present, mks[idx], 0)
         hit = ck[_of_kind(state, cmk, *target) & (present | (target[0] == "void"))]
         if not len(hit):
             break
         _check_budget(elem, state, len(hit))
-        state.canvas.paint(hit, state.mk)
-        painted.append(hit)
+        state.canvas.paint(hit, state.mk)      # pass by pass (each pass's paint is the next one's border);
+        painted.append(hit)                    # logged once below, as state.paint would
     allkeys = np.unique(np.concatenate(painted)) if painted else np.empty(0, np.int64)
     state.log.append((elem.sourceline, elem.tag, len(allkeys)))
     state.shapes.append({"line": elem.sourceline, "tag": elem.tag, "mk": state.mk, "keys": allkeys, "shape": None})
@@ -430,11 +435,6 @@ def redraw(elem, state: DrawState):
     given = [a for a in ("mkbound", "mkfluid") if elem.get(a) is not None]
     if len(given) != 1:
         raise ctx.error(elem, "<redraw> needs exactly one of mkbound=\"N\" and mkfluid=\"N\" (the nodes to repaint)")
-    kind = "bound" if given[0] == "mkbound" else "fluid"
-    n = ctx.int_attr(elem, given[0], required=True)
-    count = state.mkconfig.boundcount if kind == "bound" else state.mkconfig.fluidcount
-    if not 0 <= n < count:
-        raise ctx.error(elem, f"{given[0]}={n} is outside 0..{count - 1} (<mkconfig>)")
-    mk = state.mkconfig.bound_mk(n) if kind == "bound" else state.mkconfig.fluid_mk(n)
+    mk = _absolute_mk(state, elem, "bound" if given[0] == "mkbound" else "fluid", given[0])
     keys, mks = state.canvas.resolve()
     state.paint(elem, keys[mks == mk])

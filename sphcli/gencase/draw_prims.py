@@ -39,7 +39,7 @@ import numpy as np
 
 from sphcli.casedef.xmlutil import children
 from sphcli.errors import NotSupportedError
-from sphcli.gencase.draw import DrawState, _check_budget, _nodes_in, register
+from sphcli.gencase.draw import DrawState, _check_budget, _nodes_in, flood_fill, register
 from sphcli.gencase.lattice import FACE_BAND, geometry_nodes, prism_geometry
 from sphcli.gencase.mesh import Geometry, GeometryError, _clean
 from sphcli.gencase.nodes import EPS
@@ -241,8 +241,6 @@ def drawbeach(elem, state: DrawState):
 def fillvoidpoint(elem, state: DrawState):
     """The void region around a point, over the whole domain, with the current mk: ``fillbox`` without a box
     (the region is face-connected and bounded by every node drawn so far)."""
-    from sphcli.gencase.draw import flood_fill
-
     state.ctx.check_children(elem, set())
     if state.skips_fluid:           # a fluid fill on the bcc boundary lattice: nothing to draw
         return
