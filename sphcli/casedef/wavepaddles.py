@@ -54,6 +54,10 @@ AWAS_KEYS = ("startawas", "swl", "elevation", "gaugex", "gaugey", "gaugezmin", "
 PADDLE_NOT_SUPPORTED = ("flap_focused", "focused")
 FLAP_KEYS = ("mkbound", "start", "duration", "depth", "variabledraft", "flapaxis0", "flapaxis1", "waveorder",
              "waveheight", "waveperiod", "gainstroke", "phase", "ramp", "savemotion")
+#: gencase's line for a spectrum or focused paddle with discretization cosstretched (our reading of the name)
+COSSTRETCHED_WARNING = ("  WARNING: discretization cosstretched is our reading (quarter-cosine bins, a random frequency "
+                        "in each: solver.waves.spectrum); DualSPHysics publishes no definition, so its component "
+                        "frequencies differ from ours (the spectrum is the same)")
 SPECTRUM_KEYS = ("mkbound", "waveorder", "start", "duration", "depth", "pistondir", "spectrum", "discretization",
                  "waveheight", "waveperiod", "peakcoef", "waves", "randomseed", "serieini", "ramptime", "gainstroke",
                  "savemotion", "saveserie", "randomamplitude", "awas_zsurf")
@@ -287,9 +291,7 @@ class SpectrumConfig:
                  f"start {self.start:g} s, duration {'to the end' if self.duration == 0 else f'{self.duration:g} s'}"]
         lines += _second_order_facts(m, self.waveperiod)
         if self.discretization == "cosstretched":
-            lines.append("  WARNING: discretization cosstretched is our reading (quarter-cosine bins, a random "
-                         "frequency in each: solver.waves.spectrum); DualSPHysics publishes no definition, so its "
-                         "component frequencies differ from ours (the spectrum is the same)")
+            lines.append(COSSTRETCHED_WARNING)
         if self.awas is not None:
             lines.append(_awas_line(self.awas, self.start + self.ramptime))
         hmax = [float(theory.miche_hmax(2 * np.pi / k, k * self.depth)) for k in m.k]
@@ -365,9 +367,7 @@ class FocusedConfig(SpectrumConfig):
                  + (f", motion ends at {self.fmovtime:g} s (ramp {self.fmovramp:g} s)" if self.fmovtime > 0 else "")]
         lines += _second_order_facts(m, self.waveperiod)
         if self.discretization == "cosstretched":
-            lines.append("  WARNING: discretization cosstretched is our reading (quarter-cosine bins, a random "
-                         "frequency in each: solver.waves.spectrum); DualSPHysics publishes no definition, so its "
-                         "component frequencies differ from ours (the spectrum is the same)")
+            lines.append(COSSTRETCHED_WARNING)
         if m.crest > 0.78 * self.depth / 1.5:
             lines.append(f"  WARNING: the focused crest {m.crest:.3g} m is large for {self.depth:g} m of water: the "
                          f"group may break before the focus")
