@@ -47,6 +47,20 @@ PHASES = {
 }
 
 
+class _Timed:
+    """A callable that adds its wall time to ``seconds[name]`` (wraps one bound method of the run)."""
+
+    def __init__(self, fn, seconds: dict, name: str):
+        self.fn, self.seconds, self.name = fn, seconds, name
+
+    def __call__(self, *args, **kw):
+        t0 = time.perf_counter()
+        try:
+            return self.fn(*args, **kw)
+        finally:
+            self.seconds[self.name] = self.seconds.get(self.name, 0.0) + time.perf_counter() - t0
+
+
 class PhaseTimer:
     """Wraps a simulation's backend so that each call of its methods adds its wall time to ``seconds[name]``
     (numba calls run to completion, so the times are the phases'). Only the bench installs it: a run pays
@@ -58,16 +72,7 @@ class PhaseTimer:
 
     def __getattr__(self, name):
         attr = getattr(self._backend, name)
-        if not callable(attr):
-            return attr
-
-        def timed(*args, **kw):
-            t0 = time.perf_counter()
-            try:
-                return attr(*args, **kw)
-            finally:
-                self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - t0
-        return timed
+        return _Timed(attr, self.seconds, name) if callable(attr) else attr
 
     def phases(self, total: float) -> dict:
         """Seconds per phase of :data:`PHASES`, plus ``python`` (the rest of ``total``)."""
@@ -170,20 +175,6 @@ def compile_times(workdir) -> dict:
         warm = run_config(0.04, "verlet", 2, nsteps=5, repeats=1, cache_dir=cache, workdir=workdir)
     return {"first_process_s": cold["process_s"], "first_step_s": cold["first_step_s"],
             "cached_process_s": warm["process_s"], "cached_first_step_s": warm["first_step_s"]}
-
-
-class _Timed:
-    """A callable that adds its wall time to ``seconds[name]`` (wraps one bound method of the run)."""
-
-    def __init__(self, fn, seconds: dict, name: str):
-        self.fn, self.seconds, self.name = fn, seconds, name
-
-    def __call__(self, *args, **kw):
-        t0 = time.perf_counter()
-        try:
-            return self.fn(*args, **kw)
-        finally:
-            self.seconds[self.name] = self.seconds.get(self.name, 0.0) + time.perf_counter() - t0
 
 
 class _TimedProvider:
