@@ -103,3 +103,24 @@ def test_bands_are_thick_enough_for_their_colour_to_run_in_parallel(reach):
     fcs = np.arange(0, 40 * 3 * 10 + 1, 10, dtype=np.int32)                         # 40 rows x 3 cells x 10
     edges = pair_loop_2d.band_edges(fcs, 3, 40, reach, 4)
     assert np.array_equal(edges, [0, 10, 20, 30, 40])
+
+
+@pytest.mark.parametrize("reach", [1, 2])
+def test_a_flumes_air_gets_no_band_of_its_own(reach):
+    """A flume: few fluid rows (14 of 33), many cells per row. The bands reach their minimum thickness before the
+    fluid ends; the empty rows above must join the last band, not make bands of their own, because prange hands
+    each thread an equal block of a colour's bands: with the empty bands at the end, one thread got every full one
+    (the CIEM pair loop ran no faster on 2 threads than on 1)."""
+    ncx, ncz, fluid_rows = 162, 33, 14
+    per_cell = np.zeros(ncz * ncx, np.int64)
+    per_cell[ncx: (1 + fluid_rows) * ncx] = 4                                        # the bed row is empty
+    fcs = np.concatenate([[0], np.cumsum(per_cell)]).astype(np.int32)
+    edges = pair_loop_2d.band_edges(fcs, ncx, ncz, reach, pair_loop_2d.BANDS)
+    counts = np.diff(fcs[edges * ncx])
+    assert np.all(counts > 0), (edges, counts)
+    assert edges[-1] == ncz and np.all(np.diff(edges)[:-1] >= reach)
+    # each colour's bands split between two threads as prange does (two equal index blocks) share the particles
+    for parity in range(2):
+        c = counts[parity::2]
+        half = (len(c) + 1) // 2
+        assert min(c[:half].sum(), c[half:].sum()) >= 0.3 * c.sum(), (parity, c)

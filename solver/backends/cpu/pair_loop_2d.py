@@ -62,6 +62,10 @@ def band_edges(fcs, ncx, ncz, reach, want):
             r += 1
         if r > ncz - reach:          # the rest is too thin for a band of its own
             break
+        if fcs[r * ncx] >= fcs[ncz * ncx]:
+            # no fluid above r (a flume's air): the band takes the rest. Empty bands would sit at the end of the
+            # colour's range, which prange splits in equal index blocks: one thread would get every full band
+            break
         nb_ += 1
         edges[nb_] = r
     nb_ += 1
