@@ -27,7 +27,7 @@ from .grid import Grid, periodic_cells_needed
 # the state every scene has, and what each integrator keeps (the sorts permute them like the features' arrays)
 CORE = (ArraySpec("idp", dtype=np.int64, restart="save"), ArraySpec("pos", (3,), restart="save"),
         ArraySpec("vel", (3,), restart="save"), ArraySpec("rho", restart="save"),
-        ArraySpec("cell", dtype=np.int64))
+        ArraySpec("cell", dtype=np.int32))
 INTEGRATOR = {
     "verlet": (ArraySpec("velm1", (3,), restart="save", fallback="vel"),
                ArraySpec("rhom1", restart="save", fallback="rho")),
@@ -157,7 +157,7 @@ class Simulation:
         self.vel = state_array(vel, (n, 3), np.float64)
         self.rho = state_array(rho, (n,), np.float64)
         self.idp = state_array(idp, (n,), np.int64)
-        self.cell = be.empty(n, np.int64)
+        self.cell = be.empty(n, np.int32)      # cell ids < ncells + 2 < 2^31 (checked with the cell tables)
         for spec in CORE:
             self._declare(spec, getattr(self, spec.name))
         # work arrays of the interaction and the updates (rewritten every step, never sorted)
@@ -198,20 +198,26 @@ class Simulation:
                             cfg.shift_coef * cfg.h, cfg.shift_tfs, float(self.ch.dim) - cfg.shift_tfs)
         # ---- sort buffers; cell tables in int32: they scale with the domain, not the fluid (up to 2^31 particles)
         ncells = self.grid.ncells
-        self.fcs = be.empty(ncells + 1, np.int32)
-        self.bcs = be.empty(ncells + 1, np.int32)
-        self._counts = be.empty(ncells + 2, np.int32)
-        self._order = be.empty(n, np.int64)
-        # one scratch buffer per (row shape, dtype) of the sorted arrays; the lists of what each sort permutes
-        self._scratch = {}
+        # (ncells + 2 entries: the sort counts in them, see counting_sort)
+        if ncells + 2 > np.iinfo(np.int32).max:
+            raise ValueError(f"the domain has {ncells} cells of {cfg.cell_size:g} m: more than the int32 cell "
+                             f"tables hold (2^31); shrink the domain (pointmin/pointmax) or coarsen dp")
+        self.fcs = be.empty(ncells + 2, np.int32)
+        self.bcs = be.empty(ncells + 2, np.int32)
+        self._order = be.empty(n, np.int32)
+        # the lists of what each sort permutes, each array with its scratch: one byte buffer of the widest row,
+        # viewed as each array's row shape and dtype (the permutes run one after another), not one per dtype
         self._follow = {True: [], False: []}
-        for spec in self._specs.values():
+        sorted_specs = [spec for spec in self._specs.values() if spec.sorted_by(True) or spec.sorted_by(False)]
+        row_bytes = max((np.dtype(s.dtype).itemsize * int(np.prod(s.row, dtype=np.int64)) for s in sorted_specs),
+                        default=0)
+        self._scratch = {"bytes": be.empty(n * row_bytes, np.uint8)}
+        for spec in sorted_specs:
+            nbytes = n * np.dtype(spec.dtype).itemsize * int(np.prod(spec.row, dtype=np.int64))
+            view = self._scratch["bytes"][:nbytes].view(spec.dtype).reshape((n,) + tuple(spec.row))
             for bound in (True, False):
                 if spec.sorted_by(bound):
-                    key = (tuple(spec.row), np.dtype(spec.dtype).str)
-                    if key not in self._scratch:
-                        self._scratch[key] = be.empty((n,) + tuple(spec.row), spec.dtype)
-                    self._follow[bound].append((self.arrays[spec.name], self._scratch[key]))
+                    self._follow[bound].append((self.arrays[spec.name], view))
         self.lim = (cfg.rhopout_min, cfg.rhopout_max, (0.9 * cfg.cell_size) ** 2)
 
         # initial checks and sort: boundaries once (fixed), fluid every step
@@ -248,7 +254,7 @@ class Simulation:
     # ------------------------------------------------------------------ sorting
     def _sort_block(self, start, end, cellstart, bound):
         be = self.backend
-        new_end = be.sort(self.cell, start, end, self.grid.ncells, cellstart, self._order, self._counts)
+        new_end = be.sort(self.cell, start, end, self.grid.ncells, cellstart, self._order)
         for a, scratch in self._follow[bound]:
             be.permute(a, self._order, start, end, scratch)
         return new_end

@@ -76,3 +76,23 @@ def test_corrupt_marker(tmp_path):
     bad.write_bytes(bytes(raw))
     with pytest.raises(UserError, match=r"offset \d+"):
         read_bi4(bad)
+
+
+def test_a_part_file_is_written_in_id_order_block_by_block(tmp_path, monkeypatch):
+    """write_particles sorts by id through blocks of WRITE_BLOCK rows (no full-size copies: the part write was a
+    run's memory peak). With blocks of 997 rows, the 21 001 particles of DualSPHysics's part, shuffled as the
+    solver's cell order leaves them, come back in id order with their own positions, velocities (float32) and
+    densities, and the checksums hold (read_particles verifies them)."""
+    from sphcli.io import partio
+    from sphcli.io.partio import read_particles
+    d = read_bi4(DATA / "Part_0030.bi4")
+    shuffle = np.random.default_rng(1).permutation(d.n)
+    d.idp, d.pos, d.vel, d.rhop = d.idp[shuffle], d.pos[shuffle], d.vel[shuffle], d.rhop[shuffle]
+    monkeypatch.setattr(partio, "WRITE_BLOCK", 997)
+    write_particles(part_path(tmp_path, 1), d)
+    e = read_particles(part_path(tmp_path, 1))
+    back = np.argsort(d.idp)
+    assert np.array_equal(e.idp, d.idp[back])
+    assert np.array_equal(e.pos, d.pos[back])
+    assert np.array_equal(e.vel, d.vel[back].astype(np.float32))
+    assert np.array_equal(e.rhop, d.rhop[back].astype(np.float32))

@@ -54,3 +54,55 @@ def test_pair_loop_is_built_once_per_choice_set():
     b = build_interaction(Choices(ddt="fourtakas"))
     assert a is build_interaction(Choices(ddt="none"))      # cached per choice set
     assert a[0] is not b[0]                                 # a different compiled loop per choice set
+
+
+def test_counting_sort_is_stable_and_counts_in_its_cell_table():
+    """The cell sort (solver.neighbours.counting_sort) uses the cell table itself as its counter (no count table of
+    the domain's size): the order it gives is numpy's stable argsort of the cells within the block, the table holds
+    each cell's first index, and particles marked out of the domain (cell == ncells) go last, past
+    cellstart[ncells]. Random blocks, empty cells, a block that does not start at 0, and int32 tables as the
+    simulation's."""
+    from solver.neighbours import counting_sort
+    rng = np.random.default_rng(3)
+    for trial in range(50):
+        ncells = int(rng.integers(1, 40))
+        start = int(rng.integers(0, 5))
+        end = start + int(rng.integers(0, 60))
+        cell = rng.integers(0, ncells + 1, size=end + 3).astype(np.int32)    # ncells: out of the domain
+        cellstart = np.full(ncells + 2, -7, np.int32)
+        order = np.full(end + 3, -1, np.int32)
+        valid_end = counting_sort(cell, start, end, ncells, cellstart, order)
+        block = cell[start:end]
+        assert np.array_equal(order[start:end], start + np.argsort(block, kind="stable"))
+        assert valid_end == start + np.sum(block < ncells)
+        for c in range(ncells + 1):
+            assert cellstart[c] == start + np.sum(block < c)
+
+
+def test_the_state_holds_no_table_or_scratch_it_can_share():
+    """Memory per particle (issue 11: <= 250 B at the run's peak): the cell ids and the sort order are int32, the
+    sort needs no count table beside the two cell tables, and the permutes share one scratch buffer of the widest
+    sorted row (24 B per particle: a float64 triple) instead of one per dtype. The sort still carries every array
+    with its particle: after steps that move the block across cells, each particle's velocity is its own."""
+    from solver.config import SolverConfig
+    from solver.simulation import Simulation
+    dp = 0.05
+    h = 1.3 * math.sqrt(2) * dp
+    cfg = SolverConfig(choices=Choices(dim=2, step="symplectic", ddt="fourtakas"), dp=dp, h=h, c0=20.0,
+                       rhop0=1000.0, gamma=7.0, b=20.0 ** 2 * 1000 / 7, gravity=(0.0, 0.0, 0.0),
+                       massfluid=1000 * dp ** 2, massbound=1000 * dp ** 2, domain_min=(-1.0, 0.0, -1.0),
+                       domain_max=(3.0, 0.0, 2.0))
+    pos = np.array([(i * dp, 0.0, k * dp) for i in range(12) for k in range(8)])
+    n = len(pos)
+    vel = np.tile([2.0, 0.0, 1.0], (n, 1))       # uniform translation: an exact SPH solution (tests/test_damping.py)
+    sim = Simulation(cfg, pos, vel, np.full(n, 1000.0), np.arange(n), np.zeros(n, bool))
+    assert sim.cell.dtype == np.int32 and sim._order.dtype == np.int32
+    assert list(sim._scratch) == ["bytes"] and sim._scratch["bytes"].nbytes == 24 * n
+    assert sim.fcs.dtype == np.int32 and len(sim.fcs) == sim.grid.ncells + 2
+    assert not hasattr(sim, "_counts")
+    for _ in range(200):
+        sim.step()
+    assert sim.time * 2.0 > 2 * cfg.cell_size                   # every particle crossed cells
+    idp, p, v, rho = sim.snapshot()
+    assert np.allclose(p, pos[idp] + sim.time * np.array([2.0, 0.0, 1.0]), atol=1e-9)
+    assert np.allclose(v, [2.0, 0.0, 1.0], atol=1e-12) and np.allclose(rho, 1000.0, atol=1e-9)

@@ -44,9 +44,10 @@ class Backend:
         """cell[i] = the cell of pos[i] for i in [start, end), ``ncells`` when outside the grid."""
         raise NotImplementedError
 
-    def sort(self, cell, start, end, ncells, cellstart, order, counts) -> int:
+    def sort(self, cell, start, end, ncells, cellstart, order) -> int:
         """Stable counting sort of [start, end) by cell: ``order[start:end]`` (new position -> old index),
-        ``cellstart[0..ncells]`` (absolute start of each cell); returns the end of the particles still in the run."""
+        ``cellstart[0..ncells]`` (absolute start of each cell; it has ncells + 2 entries, the last one scratch);
+        returns the end of the particles still in the run."""
         raise NotImplementedError
 
     def permute(self, arr, order, start, end, scratch):

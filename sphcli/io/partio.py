@@ -124,6 +124,24 @@ def create_checked(f, name: str, data) -> None:
         f.create_dataset(name, data=data)
 
 
+#: rows per block when a part file's arrays are written in particle-id order (:func:`_create_checked_in_order`)
+WRITE_BLOCK = 1 << 13
+
+
+def _create_checked_in_order(f, name: str, src, order, dtype) -> None:
+    """``create_checked(f, name, src[order].astype(dtype))`` block by block: the write needs WRITE_BLOCK rows of
+    scratch, not two copies of the array (issue 11: a run's peak memory per particle is its part write)."""
+    src = np.asarray(src)
+    n = len(order)
+    if n == 0:
+        create_checked(f, name, src[order].astype(dtype))
+        return
+    ds = f.create_dataset(name, shape=(n,) + src.shape[1:], dtype=dtype, chunks=True, fletcher32=True)
+    for k0 in range(0, n, WRITE_BLOCK):
+        k1 = min(n, k0 + WRITE_BLOCK)
+        ds[k0:k1] = src[order[k0:k1]].astype(dtype, copy=False)
+
+
 def h5_create(path):
     """An HDF5 file for writing in the latest format (checksummed metadata); see :func:`create_checked`."""
     return h5py.File(path, "w", libver="latest")
@@ -134,12 +152,13 @@ def write_particles(path, data: PartData, vel_dtype=np.float32, rhop_dtype=np.fl
     order = np.argsort(data.idp, kind="stable")
     with atomic_path(path) as tmp:
         with h5_create(tmp) as f:
-            create_checked(f, "idp", data.idp[order].astype(np.uint32))
-            create_checked(f, "pos", np.asarray(data.pos[order], dtype=np.float64))
-            create_checked(f, "vel", np.asarray(data.vel[order], dtype=vel_dtype))
-            create_checked(f, "rhop", np.asarray(data.rhop[order], dtype=rhop_dtype))
+            _create_checked_in_order(f, "idp", data.idp, order, np.uint32)
+            _create_checked_in_order(f, "pos", data.pos, order, np.float64)
+            _create_checked_in_order(f, "vel", data.vel, order, vel_dtype)
+            _create_checked_in_order(f, "rhop", data.rhop, order, rhop_dtype)
             for name, arr in data.extra.items():
-                create_checked(f, name, np.asarray(arr)[order])
+                arr = np.asarray(arr)
+                _create_checked_in_order(f, name, arr, order, arr.dtype)
             f.attrs["time"] = float(data.time)
             f.attrs["part"] = int(data.part)
             f.attrs["step"] = int(data.step)

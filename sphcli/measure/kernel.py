@@ -55,9 +55,8 @@ class CellList:
             self.dims[1] = 1
         n, ncells = len(pos), int(np.prod(self.dims))
         self.order = np.empty(n, dtype=np.int64)
-        self.start = np.empty(ncells + 1, dtype=np.int64)
-        counting_sort(_cell_keys(pos, self.lo, self.cell, self.dims), 0, n, ncells, self.start, self.order,
-                      np.empty(ncells + 2, dtype=np.int64))
+        self.start = np.empty(ncells + 2, dtype=np.int64)
+        counting_sort(_cell_keys(pos, self.lo, self.cell, self.dims), 0, n, ncells, self.start, self.order)
         self.pos = pos[self.order]
 
 

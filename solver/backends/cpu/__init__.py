@@ -44,8 +44,8 @@ class CpuBackend(Backend):
     def cells(self, pos, start, end, g, cell):
         neighbours.compute_cells(pos, start, end, g, cell)
 
-    def sort(self, cell, start, end, ncells, cellstart, order, counts) -> int:
-        return neighbours.counting_sort(cell, start, end, ncells, cellstart, order, counts)
+    def sort(self, cell, start, end, ncells, cellstart, order) -> int:
+        return neighbours.counting_sort(cell, start, end, ncells, cellstart, order)
 
     def permute(self, arr, order, start, end, scratch):
         if arr.ndim == 1:

@@ -161,24 +161,29 @@ def compute_cells(pos, start, end, g, cell):
 
 
 @nb.njit(cache=True)
-def counting_sort(cell, start, end, ncells, cellstart, order, counts):
+def counting_sort(cell, start, end, ncells, cellstart, order):
     """Stable counting sort of the block [start, end) by cell.
 
     Fills ``order[start:end]`` (new position -> old index) and ``cellstart[0..ncells]`` (absolute index of the
-    first particle of each cell; ``cellstart[ncells]`` is the end of the valid particles). Returns that end.
+    first particle of each cell; ``cellstart[ncells]`` is the end of the valid particles: cell ``ncells`` holds
+    the particles out of the domain). Returns that end. ``cellstart`` has ncells + 2 entries and is its own
+    counter, so the sort needs no count table of the domain's size (issue 11: memory per particle): it counts into
+    cellstart[c + 1], prefix-sums, uses cellstart[c] as cell c's write cursor (which leaves it at cell c + 1's
+    start), and shifts back by one.
     """
     for c in range(ncells + 2):
-        counts[c] = 0
+        cellstart[c] = 0
     for i in range(start, end):
-        counts[cell[i] + 1] += 1
+        cellstart[cell[i] + 1] += 1
     for c in range(1, ncells + 2):
-        counts[c] += counts[c - 1]
-    for c in range(ncells + 1):
-        cellstart[c] = start + counts[c]
+        cellstart[c] += cellstart[c - 1]
     for i in range(start, end):
         c = cell[i]
-        order[start + counts[c]] = i
-        counts[c] += 1
+        order[start + cellstart[c]] = i
+        cellstart[c] += 1
+    for c in range(ncells + 1, 0, -1):
+        cellstart[c] = start + cellstart[c - 1]
+    cellstart[0] = start
     return cellstart[ncells]
 
 
