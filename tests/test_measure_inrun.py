@@ -7,7 +7,7 @@ from lxml import etree
 
 from sphcli.casedef.gauges import parse_gauges
 from sphcli.casedef.xmlutil import Ctx
-from sphcli.errors import CaseError, NotSupportedError
+from sphcli.errors import CaseError, NotSupportedError, UserError
 from sphcli.measure.inrun import InRunGauges
 from synthetic_particles import lattice_2d
 
@@ -85,6 +85,61 @@ def test_schedule_and_truncate(tmp_path):
     g2.flush()
     f2 = np.loadtxt(tmp_path / "GaugesSWL_front.csv", delimiter=";", skiprows=1, ndmin=2)
     assert np.all(f2[:, 0] <= 0.3 + 1e-9) and len(f2) == np.sum(f[:, 0] <= 0.3)
+
+
+def _sample_until(g, arrs, t, t_end, dt, flush_every):
+    """Step from t to t_end, sampling when due and flushing every ``flush_every`` steps (as at each part)."""
+    k = 0
+    while t <= t_end:
+        if t >= g.next_time():
+            g.sample(t, *arrs)
+        k += 1
+        if k % flush_every == 0:
+            g.flush()
+        t += dt
+    g.flush()
+    return t
+
+
+def test_flushes_append_and_a_resume_drops_a_partial_last_row(tmp_path):
+    """Each flush appends the rows sampled since the last one (it rewrote every gauge's whole file, 0.5 s per part
+    for the CIEM case's 337 gauges): the files equal one flush at the end, byte for byte. A run killed while
+    appending leaves half a row; the resume drops it with the rows after its time, and the continued record equals
+    the straight one."""
+    d, _ = lattice_2d(lx=1.0, lz=0.5, dp=0.02)
+    arrs = shuffled(d, np.zeros((d.n, 3)))
+    once, parts, resumed = tmp_path / "once", tmp_path / "parts", tmp_path / "resumed"
+    for folder, every in ((once, 10 ** 6), (parts, 7), (resumed, 7)):
+        folder.mkdir()
+        g, _, _ = make(folder)
+        _sample_until(g, arrs, 0.0, 0.5 if folder != resumed else 0.3, 0.013, every)
+    names = sorted(p.name for p in once.glob("*.csv"))
+    assert len(names) == 4
+    for name in names:
+        assert (parts / name).read_text() == (once / name).read_text()
+    for name in names:                          # the kill, in the middle of an append
+        with open(resumed / name, "a") as f:
+            f.write("0.29;0.4")                 # (its time is before the restart: only its length tells)
+    g, _, _ = make(resumed)
+    g.truncate_after(0.3)
+    t = 0.0
+    while t <= 0.3:
+        t += 0.013
+    _sample_until(g, arrs, t, 0.5, 0.013, 7)
+    for name in names:
+        assert (resumed / name).read_text() == (once / name).read_text(), name
+
+
+def test_a_damaged_row_inside_a_gauge_file_is_one_error(tmp_path):
+    g, d, _ = make(tmp_path)
+    g.sample(0.0, *shuffled(d, np.zeros((d.n, 3))))
+    g.sample(0.1, *shuffled(d, np.zeros((d.n, 3))))
+    g.flush()
+    path = tmp_path / "GaugesSWL_x05.csv"
+    lines = path.read_text().splitlines()
+    path.write_text("\n".join([lines[0], "garbage"] + lines[1:]) + "\n")
+    with pytest.raises(UserError, match="GaugesSWL_x05.csv.*|line 2"):
+        make(tmp_path)[0].truncate_after(0.1)
 
 
 def test_xml_errors(tmp_path):

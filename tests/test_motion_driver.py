@@ -270,6 +270,25 @@ def test_awas_resume_drops_the_row_of_the_restart_time(tmp_path):
     assert kept == rows[:1]
 
 
+def test_awas_rows_are_appended_and_a_partial_last_row_is_dropped_on_resume(tmp_path):
+    """flush appends the new rows (it rewrote the whole file at each part, growing with one row per step); a run
+    killed during an append leaves half a row, which the resume drops with the rows from the restart time on."""
+    out = make(tmp_path, awas=True, gx=0.25, step=1)
+    drv = driver(out)
+    a = drv.awas[0]
+    path = drv.awas_path(a)
+    a.rows = [[0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.25]]
+    drv.flush()
+    a.rows = [[0.2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.25], [0.3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.25]]
+    drv.flush()
+    lines = path.read_text().splitlines()
+    assert lines[0] == drv.AWAS_HEADER and [float(r.split(";")[0]) for r in lines[1:]] == [0.1, 0.2, 0.3]
+    with open(path, "a") as f:
+        f.write("0.25;0;0;0")                   # the kill (a time before the restart: only its length tells)
+    drv.load_restart_state(drv.restart_state(), 0.3)
+    assert path.read_text().splitlines() == lines[:3]
+
+
 ROTATING = """<motion>
       <objreal ref="1"><begin mov="1" start="0"/><mvnull id="1"/></objreal>
       <objreal ref="2"><begin mov="1" start="0.02"/>

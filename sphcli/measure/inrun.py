@@ -6,7 +6,7 @@ The driver's contract::
     ...each step, after the particles are updated to time t:
     if g is not None and t >= g.next_time():
         g.sample(t, pos, vel, rhop, is_fluid)      # (n,3) float64, (n,3), (n,), (n,) bool; any order
-    ...at each part (and at the end):  g.flush()   # writes outdir/GaugesSWL_<name>.csv ... atomically
+    ...at each part (and at the end):  g.flush()   # appends the new rows to outdir/GaugesSWL_<name>.csv ...
     ...on resume from time t0:         g.truncate_after(t0)   # reloads the CSVs, drops samples after t0
 
 ``constants`` needs dp, h, massfluid, data2d; optional timeout and timemax (TimeOut / TimeMax: computedt and
@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphcli.errors import CaseError
+from sphcli.errors import CaseError, UserError
 from sphcli.io.atomic import atomic_write_text
 from sphcli.measure.csvio import fmt
 from sphcli.measure.kernel import CellList, kernel_sums, with_periodic_images
@@ -82,6 +82,11 @@ class _Gauge:
     rows: list = field(default_factory=list)
     next_due: float = 0.0
     last_t: float = -math.inf
+    # the CSV: rows[:sel_upto] have been through the output selection (sel_next: the next output time) and the
+    # selected ones are in the file (file_started: the file with its header exists)
+    sel_upto: int = 0
+    sel_next: float = -math.inf
+    file_started: bool = False
 
     @property
     def filename(self):
@@ -253,30 +258,40 @@ class InRunGauges:
         return p0 + (p2 - p0) * (sv / L)
 
     # ------------------------------------------------------------------ output
-    def _selected_rows(self, g):
+    @staticmethod
+    def _new_selected_rows(g):
+        """The rows sampled since the last call that the output times select (outputtime start/end, outputdt)."""
         tm = g.timing
-        out, nxt = [], -math.inf
-        for t, r in zip(g.times, g.rows):
+        out, nxt = [], g.sel_next
+        for k in range(g.sel_upto, len(g.times)):
+            t = g.times[k]
             if t < tm.ostart - _EPS or t > tm.oend + _EPS:
                 continue
             if tm.outputdt > 0 and t < nxt - _EPS:
                 continue
-            out.append((t, r))
+            out.append((t, g.rows[k]))
             if tm.outputdt > 0:
                 nxt = tm.ostart + (math.floor((t - tm.ostart) / tm.outputdt + 1e-6) + 1) * tm.outputdt
+        g.sel_upto, g.sel_next = len(g.times), nxt
         return out
 
     def flush(self) -> list[Path]:
-        """Write the CSV of every gauge with output enabled (atomically: never a partial file)."""
+        """Write the rows sampled since the last flush into the CSV of every gauge with output enabled: the first
+        write creates the file with its header atomically, later ones append (rewriting every gauge's whole file at
+        each part cost the CIEM run 0.5 s per part for its 337 gauges, and grew with the record). A run killed
+        during an append leaves at most a partial last line, which :meth:`truncate_after` drops on resume."""
         written = []
         for g in self.gauges:
             if not g.timing.output:
                 continue
-            lines = [";".join(g.header)]
-            for t, r in self._selected_rows(g):
-                lines.append(";".join([fmt(t, 9)] + [fmt(x, 7) for x in r]))
             path = self.outdir / g.filename
-            atomic_write_text(path, "\n".join(lines) + "\n")
+            lines = [";".join([fmt(t, 9)] + [fmt(x, 7) for x in r]) + "\n" for t, r in self._new_selected_rows(g)]
+            if not g.file_started or not path.is_file():
+                atomic_write_text(path, ";".join(g.header) + "\n" + "".join(lines))
+                g.file_started = True
+            elif lines:
+                with open(path, "a") as f:
+                    f.write("".join(lines))
             written.append(path)
         return written
 
@@ -285,11 +300,21 @@ class InRunGauges:
         for g in self.gauges:
             path = self.outdir / g.filename
             times, rows = [], []
-            if path.is_file():
-                for line in path.read_text().splitlines()[1:]:
+            on_file = path.is_file()
+            if on_file:
+                lines = path.read_text().splitlines()[1:]
+                for i, line in enumerate(lines):
                     if not line.strip():
                         continue
-                    vals = [float(x) for x in line.split(";")]
+                    try:
+                        vals = [float(x) for x in line.split(";")]
+                    except ValueError:
+                        vals = []
+                    if len(vals) != len(g.header):
+                        if i == len(lines) - 1:      # a run killed while appending: its partial last row
+                            break
+                        raise UserError(f"line {i + 2}: expected {len(g.header)} numbers separated by ';', got "
+                                        f"{line[:60]!r}", file=str(path))
                     if vals[0] <= t + _EPS:
                         times.append(vals[0])
                         rows.append(vals[1:])
@@ -298,6 +323,13 @@ class InRunGauges:
                 times = [g.times[k] for k in keep]
                 rows = [g.rows[k] for k in keep]
             g.times, g.rows = times, rows
+            # the file's rows are the selected ones up to t: rewritten so that the appends continue a clean file
+            g.sel_upto, g.sel_next, g.file_started = 0, -math.inf, False
+            if on_file:
+                self._new_selected_rows(g)
+                atomic_write_text(path, "\n".join([";".join(g.header)] + [
+                    ";".join([fmt(tt, 9)] + [fmt(x, 7) for x in r]) for tt, r in zip(times, rows)]) + "\n")
+                g.file_started = True
             if times:
                 g.schedule_after(times[-1])
             else:

@@ -224,14 +224,19 @@ class MotionDriver:
                    "u_corr [m/s];u_paddle [m/s];ace [m/s2];limited;gauge_x [m]")
 
     def flush(self):
-        """Append the recorded AWAS rows (savedata > 0) to their CSV files (rewritten atomically)."""
+        """Append the recorded AWAS rows (savedata > 0) to their CSV files; a missing file is created with its header
+        atomically. (Rewriting the whole file at each part grew with the record: one row per step.) A run killed
+        during an append leaves at most a partial last line, which the resume drops."""
         for a in self.awas:
             if not a.ctrl.record:
                 continue
             path = self.awas_path(a)
-            old = path.read_text().splitlines()[1:] if path.exists() else []
-            new = [";".join(f"{float(v):.9g}" for v in r) for r in a.rows]
-            atomic_write_text(path, "\n".join([self.AWAS_HEADER] + old + new) + "\n")
+            new = "".join(";".join(f"{float(v):.9g}" for v in r) + "\n" for r in a.rows)
+            if not path.exists():
+                atomic_write_text(path, self.AWAS_HEADER + "\n" + new)
+            elif new:
+                with open(path, "a") as f:
+                    f.write(new)
             a.rows = []
 
     def restart_state(self) -> dict:
@@ -276,8 +281,22 @@ class MotionDriver:
                 # written with 9 digits (flush), so compare at that precision, not the float's: 0.10091923 was
                 # kept against 0.10091923031898183 and the row came twice
                 tol = max(1e-8 * abs(time), 1e-12)
-                keep = [ln for ln in lines[1:] if ln.strip() and float(ln.split(";")[0]) < time - tol]
+                ncol = self.AWAS_HEADER.count(";") + 1
+                rows = [ln for ln in lines[1:] if ln.strip()]
+                if rows and not _is_row(rows[-1], ncol):       # killed while appending: its partial last row
+                    rows.pop()
+                keep = [ln for ln in rows if float(ln.split(";")[0]) < time - tol]
                 atomic_write_text(path, "\n".join([lines[0]] + keep) + "\n")
+
+
+def _is_row(line: str, ncol: int) -> bool:
+    """A complete CSV row of ``ncol`` numbers."""
+    vals = line.split(";")
+    try:
+        [float(v) for v in vals]
+    except ValueError:
+        return False
+    return len(vals) == ncol
 
 
 # --------------------------------------------------------------------------------------------- construction
