@@ -96,3 +96,16 @@ def test_a_part_file_is_written_in_id_order_block_by_block(tmp_path, monkeypatch
     assert np.array_equal(e.pos, d.pos[back])
     assert np.array_equal(e.vel, d.vel[back].astype(np.float32))
     assert np.array_equal(e.rhop, d.rhop[back].astype(np.float32))
+
+
+def test_the_id_order_of_a_part_write_is_numpys_stable_argsort():
+    """partio.id_order (int32, 4 B per id instead of np.argsort's 8): unique ids with gaps (excluded particles) in
+    any order give np.argsort's order; ids that repeat, are negative or sparse fall back to np.argsort itself."""
+    from sphcli.io.partio import id_order
+    rng = np.random.default_rng(5)
+    for n in (0, 1, 7, 1000):
+        ids = rng.permutation(n + n // 3)[:n].astype(np.uint32)          # gaps: a third of the ids are gone
+        got = id_order(ids)
+        assert got.dtype == (np.int32 if n else np.int64) and np.array_equal(got, np.argsort(ids, kind="stable"))
+    for ids in (np.array([3, 1, 3, 0]), np.array([-1, 2, 0]), np.array([10 ** 9, 0])):
+        assert np.array_equal(id_order(ids), np.argsort(ids, kind="stable"))

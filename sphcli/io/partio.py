@@ -125,7 +125,35 @@ def create_checked(f, name: str, data) -> None:
 
 
 #: rows per block when a part file's arrays are written in particle-id order (:func:`_create_checked_in_order`)
-WRITE_BLOCK = 1 << 13
+WRITE_BLOCK = 1 << 11
+
+
+@nb.njit(cache=True)
+def _ids_in_order(idp, order):
+    """order[:m] = the indices that sort the unique non-negative ids ``idp`` (``order``: int32, max id + 1 long,
+    the id -> index table first, compacted in place); returns m, which is len(idp) unless ids repeat."""
+    order[:] = -1
+    for k in range(len(idp)):
+        order[idp[k]] = k
+    m = 0
+    for v in range(len(order)):
+        if order[v] >= 0:
+            order[m] = order[v]
+            m += 1
+    return m
+
+
+def id_order(idp) -> np.ndarray:
+    """The stable argsort of unique particle ids, as int32 (4 B per id: np.argsort's int64 index was the largest
+    array of a part write); numpy's argsort for ids that repeat, are negative or do not fit."""
+    idp = np.asarray(idp)
+    if len(idp) == 0 or idp.min() < 0 or idp.max() >= np.iinfo(np.int32).max or idp.max() >= 4 * len(idp) + 1024:
+        return np.argsort(idp, kind="stable")
+    order = np.empty(int(idp.max()) + 1, dtype=np.int32)
+    m = _ids_in_order(idp, order)
+    if m != len(idp):
+        return np.argsort(idp, kind="stable")
+    return order[:m]
 
 
 def _create_checked_in_order(f, name: str, src, order, dtype) -> None:
@@ -149,7 +177,7 @@ def h5_create(path):
 
 def write_particles(path, data: PartData, vel_dtype=np.float32, rhop_dtype=np.float32) -> None:
     """Write a snapshot atomically (temporary name, then rename), with checksums (:func:`create_checked`)."""
-    order = np.argsort(data.idp, kind="stable")
+    order = id_order(data.idp)
     with atomic_path(path) as tmp:
         with h5_create(tmp) as f:
             _create_checked_in_order(f, "idp", data.idp, order, np.uint32)

@@ -119,6 +119,7 @@ def measure(dp: float, step: str, threads: int, ddt: int, nsteps: int, repeats: 
     # overwrite: the folder is the benchmark's scratch (a repeat finds the part written by the one before)
     warm = Run(out, threads=threads, progress=False, log=lambda *a: None, overwrite=True)
     warm.sim.step()
+    warm._save_part(1, 1.0)           # the part writer's numba function too
     del warm
     gc.collect()
     # memory: numpy buffers traced from reading the case to a part file written after some steps (the peak is

@@ -142,7 +142,12 @@ class Run:
         self.motion = build_motion_driver(self.case, init, self.outdir, h=self.cfg.h, log=log)
         if self.motion is not None:     # the moving particles and their motion provider
             mdbc.update(moving_obj=self.motion.moving_obj, motion=self.motion)
-        # adopt: the solver takes the float64 positions of the initial file instead of copying them (start-up peak)
+        # adopt: the solver takes the initial file's arrays instead of copying them (start-up peak). They are put in
+        # the solver's dtypes here, one at a time, before it allocates its own (the file's float32 velocities and
+        # densities and uint32 ids alive beside the whole state were 22 B per particle of the peak)
+        init.vel = np.asarray(init.vel, dtype=np.float64)
+        init.rhop = np.asarray(init.rhop, dtype=np.float64)
+        init.idp = np.asarray(init.idp, dtype=np.int64)
         self.sim = Simulation(self.cfg, init.pos, init.vel, init.rhop, init.idp, is_bound, adopt=True, **mdbc)
         # the solver holds the state now (its positions are the initial file's array, adopted): keep only the case
         # facts of the initial file (memory per particle)
