@@ -278,7 +278,7 @@ class InRunGauges:
     def flush(self) -> list[Path]:
         """Write the rows sampled since the last flush into the CSV of every gauge with output enabled: the first
         write creates the file with its header atomically, later ones append (rewriting every gauge's whole file at
-        each part cost the CIEM run 0.5 s per part for its 337 gauges, and grew with the record). A run killed
+        each part cost the CIEM run 0.3-0.5 s per part for its 337 gauges, and grew with the record). A run killed
         during an append leaves at most a partial last line, which :meth:`truncate_after` drops on resume."""
         written = []
         for g in self.gauges:
