@@ -102,7 +102,7 @@ def _sample_until(g, arrs, t, t_end, dt, flush_every):
 
 
 def test_flushes_append_and_a_resume_drops_a_partial_last_row(tmp_path):
-    """Each flush appends the rows sampled since the last one (it rewrote every gauge's whole file, 0.5 s per part
+    """Each flush appends the rows sampled since the last one (it rewrote every gauge's whole file, 0.3-0.5 s per part
     for the CIEM case's 337 gauges): the files equal one flush at the end, byte for byte. A run killed while
     appending leaves half a row; the resume drops it with the rows after its time, and the continued record equals
     the straight one."""
