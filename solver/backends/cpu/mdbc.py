@@ -67,6 +67,8 @@ def build_mdbc(choices: Choices):
             iz = int(math.floor((gz - zmin) * inv_cs))
             iy = int(math.floor((gy - ymin) * inv_cs)) if three_d else 0
             A = np.zeros((m, ncol))
+            s00 = s01 = s02 = s0m = s10 = s11 = s12 = s1m = s20 = s21 = s22 = s2m = 0.0
+            s03 = s13 = s23 = s30 = s31 = s32 = s33 = s3m = 0.0     # 3D only
             rmin = math.inf
             rmax = -math.inf        # augmented (matrix | right-hand side); unknowns rho, d/dx, (d/dy), d/dz
             # no-slip: the ghost's velocity, first order (the same system, three more right-hand sides) or Shepard
@@ -106,29 +108,51 @@ def build_mdbc(choices: Choices):
                                             A[2, m + 1 + c_] += vf_ * r1 * vc
                                             if three_d:
                                                 A[3, m + 1 + c_] += vf_ * r2_ * vc
-                                    A[0, 0] += vw
-                                    A[0, 1] -= vw * r0
-                                    A[0, 2] -= vw * r1
-                                    A[0, m] += C.massf * w
+                                    s00 += vw
+                                    s01 -= vw * r0
+                                    s02 -= vw * r1
+                                    s0m += C.massf * w
                                     # gradient rows: weights V F r_a
                                     vf = vj * f
-                                    A[1, 0] += vf * r0
-                                    A[1, 1] -= vf * r0 * r0
-                                    A[1, 2] -= vf * r0 * r1
-                                    A[1, m] += C.massf * f * r0
-                                    A[2, 0] += vf * r1
-                                    A[2, 1] -= vf * r1 * r0
-                                    A[2, 2] -= vf * r1 * r1
-                                    A[2, m] += C.massf * f * r1
+                                    s10 += vf * r0
+                                    s11 -= vf * r0 * r0
+                                    s12 -= vf * r0 * r1
+                                    s1m += C.massf * f * r0
+                                    s20 += vf * r1
+                                    s21 -= vf * r1 * r0
+                                    s22 -= vf * r1 * r1
+                                    s2m += C.massf * f * r1
                                     if three_d:
-                                        A[0, 3] -= vw * r2_
-                                        A[1, 3] -= vf * r0 * r2_
-                                        A[2, 3] -= vf * r1 * r2_
-                                        A[3, 0] += vf * r2_
-                                        A[3, 1] -= vf * r2_ * r0
-                                        A[3, 2] -= vf * r2_ * r1
-                                        A[3, 3] -= vf * r2_ * r2_
-                                        A[3, m] += C.massf * f * r2_
+                                        s03 -= vw * r2_
+                                        s13 -= vf * r0 * r2_
+                                        s23 -= vf * r1 * r2_
+                                        s30 += vf * r2_
+                                        s31 -= vf * r2_ * r0
+                                        s32 -= vf * r2_ * r1
+                                        s33 -= vf * r2_ * r2_
+                                        s3m += C.massf * f * r2_
+            # the sums in the system (kept in scalars above: LLVM keeps them in registers, not in A's memory)
+            A[0, 0] = s00
+            A[0, 1] = s01
+            A[0, 2] = s02
+            A[0, m] = s0m
+            A[1, 0] = s10
+            A[1, 1] = s11
+            A[1, 2] = s12
+            A[1, m] = s1m
+            A[2, 0] = s20
+            A[2, 1] = s21
+            A[2, 2] = s22
+            A[2, m] = s2m
+            if three_d:
+                A[0, 3] = s03
+                A[1, 3] = s13
+                A[2, 3] = s23
+                A[3, 0] = s30
+                A[3, 1] = s31
+                A[3, 2] = s32
+                A[3, 3] = s33
+                A[3, m] = s3m
             ksum = A[0, 0]
             rb = C.rhop0
             if ksum > 0.0 and ksum >= sum_limit:
