@@ -200,8 +200,9 @@ class Simulation:
         ncells = self.grid.ncells
         # (ncells + 2 entries: the sort counts in them, see counting_sort)
         if ncells + 2 > np.iinfo(np.int32).max:
-            raise ValueError(f"the domain has {ncells} cells of {cfg.cell_size:g} m: more than the int32 cell "
-                             f"tables hold (2^31); shrink the domain (pointmin/pointmax) or coarsen dp")
+            # a memory limit (the tables would need over 8 GB each): sph's one line for MemoryError says what to do
+            raise MemoryError(f"the domain has {ncells} cells of {cfg.cell_size:g} m: more than the int32 cell "
+                              f"tables hold (2^31); shrink the domain (pointmin/pointmax) or coarsen dp")
         self.fcs = be.empty(ncells + 2, np.int32)
         self.bcs = be.empty(ncells + 2, np.int32)
         self._order = be.empty(n, np.int32)

@@ -106,3 +106,18 @@ def test_the_state_holds_no_table_or_scratch_it_can_share():
     idp, p, v, rho = sim.snapshot()
     assert np.allclose(p, pos[idp] + sim.time * np.array([2.0, 0.0, 1.0]), atol=1e-9)
     assert np.allclose(v, [2.0, 0.0, 1.0], atol=1e-12) and np.allclose(rho, 1000.0, atol=1e-9)
+
+
+def test_a_domain_of_more_cells_than_int32_tables_hold_is_refused():
+    """Cell ids and cell tables are int32: a domain of more than 2^31 cells (here 1 km x 1 km at dp 1 mm) stops
+    with a MemoryError (sph prints its one line: coarser dp or a smaller domain) before the tables are allocated."""
+    from solver.config import SolverConfig
+    from solver.simulation import Simulation
+    dp = 0.001
+    cfg = SolverConfig(choices=Choices(dim=2, step="symplectic", ddt="fourtakas"), dp=dp, h=1.3 * math.sqrt(2) * dp,
+                       c0=20.0, rhop0=1000.0, gamma=7.0, b=20.0 ** 2 * 1000 / 7, gravity=(0.0, 0.0, -9.81),
+                       massfluid=1000 * dp ** 2, massbound=1000 * dp ** 2, domain_min=(0.0, 0.0, 0.0),
+                       domain_max=(1000.0, 0.0, 1000.0))
+    pos = np.array([[0.5, 0.0, 0.5], [0.501, 0.0, 0.5]])
+    with pytest.raises(MemoryError, match="int32 cell tables"):
+        Simulation(cfg, pos, np.zeros((2, 3)), np.full(2, 1000.0), np.arange(2), np.zeros(2, bool))
