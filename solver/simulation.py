@@ -209,13 +209,12 @@ class Simulation:
         # the lists of what each sort permutes, each array with its scratch: one byte buffer of the widest row,
         # viewed as each array's row shape and dtype (the permutes run one after another), not one per dtype
         self._follow = {True: [], False: []}
-        sorted_specs = [spec for spec in self._specs.values() if spec.sorted_by(True) or spec.sorted_by(False)]
-        row_bytes = max((np.dtype(s.dtype).itemsize * int(np.prod(s.row, dtype=np.int64)) for s in sorted_specs),
-                        default=0)
-        self._scratch = {"bytes": be.empty(n * row_bytes, np.uint8)}
-        for spec in sorted_specs:
-            nbytes = n * np.dtype(spec.dtype).itemsize * int(np.prod(spec.row, dtype=np.int64))
-            view = self._scratch["bytes"][:nbytes].view(spec.dtype).reshape((n,) + tuple(spec.row))
+        row_bytes = {spec.name: np.dtype(spec.dtype).itemsize * int(np.prod(spec.row, dtype=np.int64))
+                     for spec in self._specs.values() if spec.sorted_by(True) or spec.sorted_by(False)}
+        self._scratch = {"bytes": be.empty(n * max(row_bytes.values(), default=0), np.uint8)}
+        for name, nbytes in row_bytes.items():
+            spec = self._specs[name]
+            view = self._scratch["bytes"][:n * nbytes].view(spec.dtype).reshape((n,) + tuple(spec.row))
             for bound in (True, False):
                 if spec.sorted_by(bound):
                     self._follow[bound].append((self.arrays[spec.name], view))

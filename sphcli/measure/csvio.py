@@ -31,6 +31,16 @@ def sep_of(name: str) -> str:
         raise UserError(f"--csvsep must be semicolon or comma, got {name!r}") from None
 
 
+def numbers_row(line: str, ncol: int, sep: str = ";") -> list[float] | None:
+    """The ``ncol`` numbers of a CSV row, or None when the row has another count or a non-number (a row cut short
+    by a run killed while appending to its file)."""
+    try:
+        vals = [float(x) for x in line.split(sep)]
+    except ValueError:
+        return None
+    return vals if len(vals) == ncol else None
+
+
 def fmt(v, precision=6) -> str:
     v = float(v)
     if v != v:

@@ -45,7 +45,7 @@ import numpy as np
 
 from sphcli.errors import CaseError, UserError
 from sphcli.io.atomic import atomic_write_text
-from sphcli.measure.csvio import fmt
+from sphcli.measure.csvio import fmt, numbers_row
 from sphcli.measure.kernel import CellList, kernel_sums, with_periodic_images
 
 _EPS = 1e-9
@@ -69,6 +69,11 @@ class _Timing:
                        pick(spec.compute_end, self.cend), pick(spec.output, self.output),
                        pick(spec.outputdt, self.outputdt), pick(spec.output_start, self.ostart),
                        pick(spec.output_end, self.oend))
+
+
+def _csv_line(t, row) -> str:
+    """One gauge CSV row: the time to 9 digits, the values to 7."""
+    return ";".join([fmt(t, 9)] + [fmt(x, 7) for x in row])
 
 
 @dataclass
@@ -285,7 +290,7 @@ class InRunGauges:
             if not g.timing.output:
                 continue
             path = self.outdir / g.filename
-            lines = [";".join([fmt(t, 9)] + [fmt(x, 7) for x in r]) + "\n" for t, r in self._new_selected_rows(g)]
+            lines = [_csv_line(t, r) + "\n" for t, r in self._new_selected_rows(g)]
             if not g.file_started or not path.is_file():
                 atomic_write_text(path, ";".join(g.header) + "\n" + "".join(lines))
                 g.file_started = True
@@ -306,11 +311,8 @@ class InRunGauges:
                 for i, line in enumerate(lines):
                     if not line.strip():
                         continue
-                    try:
-                        vals = [float(x) for x in line.split(";")]
-                    except ValueError:
-                        vals = []
-                    if len(vals) != len(g.header):
+                    vals = numbers_row(line, len(g.header))
+                    if vals is None:
                         if i == len(lines) - 1:      # a run killed while appending: its partial last row
                             break
                         raise UserError(f"line {i + 2}: expected {len(g.header)} numbers separated by ';', got "
@@ -327,8 +329,8 @@ class InRunGauges:
             g.sel_upto, g.sel_next, g.file_started = 0, -math.inf, False
             if on_file:
                 self._new_selected_rows(g)
-                atomic_write_text(path, "\n".join([";".join(g.header)] + [
-                    ";".join([fmt(tt, 9)] + [fmt(x, 7) for x in r]) for tt, r in zip(times, rows)]) + "\n")
+                kept = [_csv_line(tt, r) for tt, r in zip(times, rows)]
+                atomic_write_text(path, "\n".join([";".join(g.header)] + kept) + "\n")
                 g.file_started = True
             if times:
                 g.schedule_after(times[-1])

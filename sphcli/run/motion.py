@@ -53,6 +53,7 @@ from solver.config import KERNELS
 from sphcli.errors import CaseError
 from sphcli.io.atomic import atomic_write_text
 from sphcli.io.partio import TYPE_FLUID, TYPE_MOVING
+from sphcli.measure.csvio import numbers_row
 from sphcli.casedef.wavepaddles import check_paddles_move, describe
 
 AWAS_STATE = ("displacement", "velocity", "u_corr_prev", "active", "drift_active", "_corr_start", "_corr_sign",
@@ -283,20 +284,10 @@ class MotionDriver:
                 tol = max(1e-8 * abs(time), 1e-12)
                 ncol = self.AWAS_HEADER.count(";") + 1
                 rows = [ln for ln in lines[1:] if ln.strip()]
-                if rows and not _is_row(rows[-1], ncol):       # killed while appending: its partial last row
+                if rows and numbers_row(rows[-1], ncol) is None:    # killed while appending: its partial last row
                     rows.pop()
                 keep = [ln for ln in rows if float(ln.split(";")[0]) < time - tol]
                 atomic_write_text(path, "\n".join([lines[0]] + keep) + "\n")
-
-
-def _is_row(line: str, ncol: int) -> bool:
-    """A complete CSV row of ``ncol`` numbers."""
-    vals = line.split(";")
-    try:
-        [float(v) for v in vals]
-    except ValueError:
-        return False
-    return len(vals) == ncol
 
 
 # --------------------------------------------------------------------------------------------- construction
