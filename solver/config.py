@@ -118,11 +118,13 @@ class SolverConfig:
         return 2.0 * self.h / self.choices.cell_div
 
     def constants(self) -> Constants:
+        """The loops' numbers, every one a Python float: numba types a namedtuple field by field, so an int (a case's
+        ``gravity x="0"``) would be a new signature, a second compilation of every loop and a second cache entry."""
         from .kernels import kernel_constants
         kw, kg = kernel_constants(self.choices.kernel, self.choices.dim, self.h)
         gx, gy, gz = self.gravity
         rg = -self.rhop0 / self.b
-        return Constants(
+        return Constants._make(float(v) for v in Constants(
             h=self.h, four_h2=4.0 * self.h * self.h, kw=kw, kg=kg, c0=self.c0, rhop0=self.rhop0,
             inv_rhop0=1.0 / self.rhop0, b=self.b, gamma=self.gamma, eta2=0.01 * self.h * self.h,
             massf=self.massfluid, massb=self.massbound, visco=self.visco,
@@ -130,5 +132,5 @@ class SolverConfig:
             ddt_kh=2.0 * self.ddt_value * self.h * self.c0,
             ddt_gx=rg * gx, ddt_gy=rg * gy, ddt_gz=rg * gz, inv_gamma=1.0 / self.gamma,
             sps_smag=(self.sps_cs * self.dp) ** 2, sps_blin=(2.0 / 3.0) * self.sps_ci * self.dp ** 2,
-            gx=gx, gy=gy, gz=gz)
+            gx=gx, gy=gy, gz=gz))
 

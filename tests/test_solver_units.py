@@ -121,3 +121,18 @@ def test_a_domain_of_more_cells_than_int32_tables_hold_is_refused():
     pos = np.array([[0.5, 0.0, 0.5], [0.501, 0.0, 0.5]])
     with pytest.raises(MemoryError, match="int32 cell tables"):
         Simulation(cfg, pos, np.zeros((2, 3)), np.full(2, 1000.0), np.arange(2), np.zeros(2, bool))
+
+
+def test_constants_are_floats_whatever_the_case_wrote():
+    """A case's ``gravity x="0"`` reaches the config as an int: the loops' constants must still be all floats, or
+    numba types the namedtuple anew and compiles every loop a second time (and caches it twice)."""
+    import numba
+    from solver.config import SolverConfig
+    dp = 0.05
+    kw = dict(choices=Choices(dim=2), dp=dp, h=1.3 * math.sqrt(2) * dp, c0=20.0, rhop0=1000.0, gamma=7.0,
+              b=20.0 ** 2 * 1000 / 7, massfluid=1000 * dp ** 2, massbound=1000 * dp ** 2)
+    ints = SolverConfig(gravity=(0, 0, -9.81), **kw).constants()
+    floats = SolverConfig(gravity=(0.0, 0.0, -9.81), **kw).constants()
+    assert ints == floats
+    assert all(type(v) is float for v in ints)
+    assert numba.typeof(ints) == numba.typeof(floats)
