@@ -51,10 +51,13 @@ def test_hydrostatic_tank(tmp_path):
     assert row["vmax_over_sqrtgH"] < 0.01
 
 
-@pytest.mark.parametrize("params", [{"ViscoTreatment": 2, "Visco": 1e-6}, {"Kernel": 1, "DensityDT": 1},
-                                    {"DensityDT": 0}, {"DensityDT": 3, "StepAlgorithm": 2}])
+@pytest.mark.parametrize("params", [{"ViscoTreatment": 2, "Visco": 1e-6, "DensityDT": 3, "StepAlgorithm": 2},
+                                    {"Kernel": 1, "DensityDT": 1}, {"DensityDT": 0}])
 def test_other_models_run_clean(dambreak_case, params):
-    # laminar+SPS, cubic spline + Molteni, no DDT, Fourtakas full: 0.1 s of dam break, finite and nothing lost
+    # laminar+SPS with Fourtakas full (the one-pass loop), cubic spline + Molteni, no DDT (the 2D symmetric loop):
+    # 0.1 s of dam break, finite and nothing lost. Each model set is one more compilation of the pair loop (20-40 s
+    # of one core from an empty cache), so Fourtakas full rides with SPS; the 2D loop's DDT with no boundary drop
+    # is Molteni's path, and the Fourtakas function is the default scene's.
     r = quiet_run(dambreak_case("m", parameters=params))
     p = read_particles(list_parts(r.outdir)[-1][1])
     assert np.isfinite(p.pos).all() and np.isfinite(p.rhop).all()
