@@ -30,3 +30,24 @@ def sph_main():
     keeps one real process."""
     from cli_helpers import sph
     return sph
+
+
+# Tests that compile pair loops of their own (a scene's kernel, viscosity, density diffusion, dimension, periodicity
+# or shifting is compiled into its loop: solver/backends/cpu/interaction.py), longest compilation first. From an
+# empty numba cache (CI) most of the suite waits on the default scene's loops, and xdist's worksteal hands worker 0
+# the first half of the items and worker 1 the second: both started by compiling the default scene (about 75 s of
+# one core, twice). These go to the head of the second half, so worker 1 compiles other loops while worker 0
+# compiles the default; the cache then serves each worker the other's work. Order only: every test still runs.
+OWN_LOOPS = ("test_solver_runs.py::test_other_models_run_clean", "test_periodic.py::", "test_mdbc_bed3d.py::",
+             "test_shifting.py::", "test_mdbc.py::test_noslip", "test_floating.py::", "test_pair_loop_2d.py::")
+
+
+@pytest.hookimpl(trylast=True)          # after `-m "not validation"` has deselected: the halves xdist sees
+def pytest_collection_modifyitems(config, items):
+    def rank(item):
+        return next((k for k, key in enumerate(OWN_LOOPS) if key in item.nodeid), None)
+
+    own = sorted((it for it in items if rank(it) is not None), key=rank)
+    rest = [it for it in items if rank(it) is None]
+    half = len(items) // 2
+    items[:] = rest[:half] + own + rest[half:]
