@@ -36,18 +36,25 @@ def sph_main():
 # or shifting is compiled into its loop: solver/backends/cpu/interaction.py), longest compilation first. From an
 # empty numba cache (CI) most of the suite waits on the default scene's loops, and xdist's worksteal hands worker 0
 # the first half of the items and worker 1 the second: both started by compiling the default scene (about 75 s of
-# one core, twice). These go to the head of the second half, so worker 1 compiles other loops while worker 0
-# compiles the default; the cache then serves each worker the other's work. Order only: every test still runs.
-OWN_LOOPS = ("test_solver_runs.py::test_other_models_run_clean", "test_periodic.py::", "test_mdbc_bed3d.py::",
-             "test_shifting.py::", "test_mdbc.py::test_noslip", "test_floating.py::", "test_pair_loop_2d.py::")
+# one core, twice), and then each variant as it came. These two groups open the two halves, about 100 and 170 s of
+# compilation each, so that the workers compile different loops and the cache serves each one the other's: the
+# second group needs none of the default scene's loops (which the first group's test_pair_loop_2d compiles). Order
+# only: every test still runs, and a name that no longer matches only loses the head start.
+HEAD_OF_FIRST_HALF = ("test_mdbc_bed3d.py::", "test_shifting.py::", "test_mdbc.py::test_noslip", "test_pair_loop_2d.py::",
+                      "test_floating.py::")
+HEAD_OF_SECOND_HALF = ("test_solver_runs.py::test_other_models_run_clean", "test_periodic.py::")
 
 
 @pytest.hookimpl(trylast=True)          # after `-m "not validation"` has deselected: the halves xdist sees
 def pytest_collection_modifyitems(config, items):
-    def rank(item):
-        return next((k for k, key in enumerate(OWN_LOOPS) if key in item.nodeid), None)
+    def rank(item, group):
+        return next((k for k, key in enumerate(group) if key in item.nodeid), None)
 
-    own = sorted((it for it in items if rank(it) is not None), key=rank)
-    rest = [it for it in items if rank(it) is None]
-    half = len(items) // 2
-    items[:] = rest[:half] + own + rest[half:]
+    first = sorted((it for it in items if rank(it, HEAD_OF_FIRST_HALF) is not None),
+                   key=lambda it: rank(it, HEAD_OF_FIRST_HALF))
+    second = sorted((it for it in items if rank(it, HEAD_OF_SECOND_HALF) is not None),
+                    key=lambda it: rank(it, HEAD_OF_SECOND_HALF))
+    picked = {id(it) for it in first + second}
+    rest = [it for it in items if id(it) not in picked]
+    k = max(len(items) // 2 - len(first), 0)
+    items[:] = first + rest[:k] + second + rest[k:]
