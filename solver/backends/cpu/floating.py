@@ -15,7 +15,7 @@ from solver.config import Choices
 from solver.kernels import kernel_functions
 from solver.terms.viscosity import viscosity_function
 
-from .jitcache import stable_cache
+from .jitcache import PRANGE_ONLY, stable_cache
 from .neighbours import cell_coords, cell_row_range, neighbour_window, pick_window, wrap_windows
 
 
@@ -86,7 +86,7 @@ def _build(kernel: str, visco: str, dim: int, cell_div: int, periodic: tuple):
             az += C.massb * (tau[i, 2] * gx + tau[i, 4] * gy + tau[i, 5] * gz)
         return -C.massf * ax, -C.massf * ay, -C.massf * az, 0.0
 
-    @nb.njit(cache=True, parallel=True, fastmath={"contract", "arcp", "nsz"}, error_model="numpy")
+    @nb.njit(cache=True, parallel=PRANGE_ONLY, fastmath={"contract", "arcp", "nsz"}, error_model="numpy")
     def floating_forces(pos, vel, rho, press, cell, nbound, fobj, fcs, bcs, g, C, tau, force, ar):
         for j in nb.prange(nbound):
             body = fobj[j]

@@ -20,6 +20,7 @@ import types
 
 import numpy as np
 from numba.core.caching import FunctionCache
+from numba.core.cpu import ParallelOptions
 from numba.core.dispatcher import Dispatcher
 
 
@@ -78,6 +79,8 @@ def _value_fingerprint(v) -> str:
         return f"ndarray({v.dtype.str},{v.shape},{hashlib.sha256(np.ascontiguousarray(v).tobytes()).hexdigest()})"
     if isinstance(v, np.generic):
         return f"{v.dtype.str}:{v!r}"
+    if isinstance(v, ParallelOptions):         # a parallel dispatcher's targetoptions (PRANGE_ONLY)
+        return f"ParallelOptions({v.encode()})"
     raise _Unstable(type(v).__qualname__)
 
 
@@ -96,3 +99,11 @@ def stable_cache(dispatcher: Dispatcher) -> Dispatcher:
     if getattr(dispatcher, "_cache", None) is not None and type(dispatcher._cache) is FunctionCache:
         dispatcher._cache = _StableClosureCache(dispatcher.py_func)
     return dispatcher
+
+
+#: ``parallel=`` of every loop here: the explicit ``prange`` loops and nothing else. numba's other conversions turn
+#: array expressions and allocations (the loops' small ``np.zeros`` scratch buffers, one per thread block) into
+#: parfors of their own, then analyse and try to fuse them all: 15-20 % of a pair loop's compilation (measured:
+#: 17.5 s against 21 s for the 2D loop) for no run-time gain, since every loop is written as an explicit prange.
+PRANGE_ONLY = ParallelOptions(dict(comprehension=False, reduction=False, inplace_binop=False, setitem=False,
+                                   numpy=False, stencil=False, fusion=False, prange=True))

@@ -4,8 +4,10 @@ import math
 
 import numba as nb
 
+from .jitcache import PRANGE_ONLY
 
-@nb.njit(cache=True, parallel=True)
+
+@nb.njit(cache=True, parallel=PRANGE_ONLY)
 def compute_sps_tau(gradvel, rho, start, end, C, tau):
     for i in nb.prange(start, end):
         gxx = gradvel[i, 0]
