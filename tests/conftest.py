@@ -33,27 +33,33 @@ def sph_main():
 
 
 # Tests that compile pair loops of their own (a scene's kernel, viscosity, density diffusion, dimension, periodicity
-# or shifting is compiled into its loop: solver/backends/cpu/interaction.py), longest compilation first. From an
-# empty numba cache (CI) most of the suite waits on the default scene's loops, and xdist's worksteal hands worker 0
-# the first half of the items and worker 1 the second: both started by compiling the default scene (about 75 s of
-# one core, twice), and then each variant as it came. These two groups open the two halves, about 100 and 170 s of
-# compilation each, so that the workers compile different loops and the cache serves each one the other's: the
-# second group needs none of the default scene's loops (which the first group's test_pair_loop_2d compiles). Order
-# only: every test still runs, and a name that no longer matches only loses the head start.
-HEAD_OF_FIRST_HALF = ("test_mdbc_bed3d.py::", "test_shifting.py::", "test_mdbc.py::test_noslip", "test_pair_loop_2d.py::",
-                      "test_floating.py::")
+# or shifting is compiled into its loop: solver/backends/cpu/interaction.py). From an empty numba cache (CI) most of
+# the suite waits on the default scene's loops, and xdist's worksteal hands worker 0 the first half of the items and
+# worker 1 the second: both started by compiling the default scene (about 75 s of one core, twice), and then each
+# variant as it came. These two groups open the two halves, about 100 and 170 s of compilation each, so that the
+# workers compile different loops and the cache serves each one the other's: the second group needs none of the
+# default scene's loops, which the first group compiles last (test_pair_loop_2d), before the floating bodies that
+# use them. Order only: every test still runs, and a name that no longer matches only loses the head start.
+HEAD_OF_FIRST_HALF = ("test_mdbc_bed3d.py::", "test_shifting.py::", "test_mdbc.py::test_noslip",
+                      "test_pair_loop_2d.py::", "test_floating.py::")
 HEAD_OF_SECOND_HALF = ("test_solver_runs.py::test_other_models_run_clean", "test_periodic.py::")
+
+
+def _in_group_order(items, group):
+    """The items whose node id contains one of ``group``'s keys, in the group's order (collection order within
+    a key)."""
+    ranked = []
+    for pos, item in enumerate(items):
+        rank = next((k for k, key in enumerate(group) if key in item.nodeid), None)
+        if rank is not None:
+            ranked.append((rank, pos, item))
+    return [item for _, _, item in sorted(ranked, key=lambda r: r[:2])]
 
 
 @pytest.hookimpl(trylast=True)          # after `-m "not validation"` has deselected: the halves xdist sees
 def pytest_collection_modifyitems(config, items):
-    def rank(item, group):
-        return next((k for k, key in enumerate(group) if key in item.nodeid), None)
-
-    first = sorted((it for it in items if rank(it, HEAD_OF_FIRST_HALF) is not None),
-                   key=lambda it: rank(it, HEAD_OF_FIRST_HALF))
-    second = sorted((it for it in items if rank(it, HEAD_OF_SECOND_HALF) is not None),
-                    key=lambda it: rank(it, HEAD_OF_SECOND_HALF))
+    first = _in_group_order(items, HEAD_OF_FIRST_HALF)
+    second = _in_group_order(items, HEAD_OF_SECOND_HALF)
     picked = {id(it) for it in first + second}
     rest = [it for it in items if id(it) not in picked]
     k = max(len(items) // 2 - len(first), 0)
